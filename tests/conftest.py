@@ -1,0 +1,36 @@
+"""Shared fixtures: the binaries and a runner bound to a fresh temp folder."""
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import liggghts_harness as harness  # noqa: E402
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "long: a long run, not part of the default test command")
+    config.addinivalue_line("markers", "stock: needs Debian's stock /usr/bin/liggghts")
+
+
+@pytest.fixture(scope="session")
+def liggghts_bin():
+    if not harness.OUR_BINARY.exists():
+        pytest.fail(f"{harness.OUR_BINARY} is missing: build it with scripts/build.sh")
+    return harness.OUR_BINARY
+
+
+@pytest.fixture(scope="session")
+def stock_bin():
+    if not harness.STOCK_BINARY.exists():
+        pytest.fail(f"{harness.STOCK_BINARY} is missing: scripts/install-deps.sh installs it")
+    return harness.STOCK_BINARY
+
+
+@pytest.fixture
+def run_liggghts(tmp_path, liggghts_bin):
+    """run_liggghts(script, nprocs=1, subdir='run', **kw) -> harness.Run in a temp folder."""
+    def _run(script, nprocs=1, subdir="run", **kw):
+        kw.setdefault("binary", liggghts_bin)
+        return harness.run(script, tmp_path / subdir, nprocs=nprocs, **kw)
+    return _run
