@@ -1,0 +1,463 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    cohesion bond/linear: the linear contact bond (tensile strength t_mu,
+    shear strength c_mu, Mohr-Coulomb envelope) for
+      pair_style gran model hooke/stiffness tangential history cohesion bond/linear
+
+    Where the bonded shear spring lives: in this model's own history slots
+    (bond_shear_*). While a bond is intact this model owns the elastic shear
+    force and the stock tangential spring is held at zero (its slots are set
+    so that its own increment lands on 0), so tangential history only adds its
+    viscous damping. Stock tangential history cannot carry a bond: it caps at
+    mu*|Fn| and forgets its spring at a gap. An unbonded or broken contact never
+    touches the stock slots, so it is exactly stock tangential history. On a
+    shear break in compression the capped bond spring is handed to the stock
+    slots. The stock slots follow this model's slots in the history (the
+    cohesion model is constructed right before the tangential one).
+
+    Bonds form only through the form_bonds command (bond_linear_formation.h).
+    Physics: bond_envelope_kernel.h. Docs: docs/cohesion_bond_linear.txt.
+------------------------------------------------------------------------- */
+
+#ifdef COHESION_MODEL
+COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
+#else
+
+#ifndef COHESION_MODEL_BOND_LINEAR_H_
+#define COHESION_MODEL_BOND_LINEAR_H_
+
+#include "contact_models.h"
+#include "cohesion_model_base.h"
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix.h"
+#include "fix_property_atom.h"
+#include "force.h"
+#include "global_properties.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "pair_gran.h"
+#include "update.h"
+#include "bond_envelope_kernel.h"
+#include "bond_linear_formation.h"
+
+namespace MODEL_PARAMS
+{
+  inline static MatrixProperty* createBondTensileStrength(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "bondTensileStrength", caller); }
+
+  inline static MatrixProperty* createBondShearStrength(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "bondShearStrength", caller); }
+}
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+  template<>
+  class CohesionModel<COHESION_BOND_LINEAR> : public CohesionModelBase {
+
+    // history slots, in this order
+    enum { SLOT_STATE = 0, SLOT_REF_OVERLAP, SLOT_SHEAR, SLOT_NORMAL_FORCE = SLOT_SHEAR + 3,
+           SLOT_TENSILE_CAPACITY, N_SLOTS };
+
+  public:
+    CohesionModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
+      CohesionModelBase(lmp, hsetup, c),
+      cmb(c), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
+      k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
+      envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
+      absolute_damping(false), tangential_damping(true),
+      fix_events(NULL), fix_phase(NULL)
+    {
+      history_offset = hsetup->add_history_value("bond_state", "0");
+      hsetup->add_history_value("bond_ref_overlap", "0");
+      hsetup->add_history_value("bond_shear_x", "1");
+      hsetup->add_history_value("bond_shear_y", "1");
+      hsetup->add_history_value("bond_shear_z", "1");
+      hsetup->add_history_value("bond_normal_force", "0");
+      hsetup->add_history_value("bond_tensile_capacity", "0");
+      tangential_offset = history_offset + N_SLOTS;
+      c->add_history_offset("bond_state", history_offset);
+    }
+
+    void registerSettings(Settings & settings)
+    {
+      settings.registerOnOff("envelope_cutoff", envelope_cutoff, false);
+      settings.registerOnOff("envelope_slip", envelope_slip, false);
+      settings.registerDoubleSetting("bond_gap_tolerance", gap_tolerance, 0.);
+      // the normal model's damping switches, to damp bonds at a gap alike
+      settings.registerOnOff("absolute_damping", absolute_damping);
+      settings.registerOnOff("tangential_damping", tangential_damping, true);
+    }
+
+    void postSettings(IContactHistorySetup *, ContactModelBase *)
+    {
+      if (envelope_cutoff && envelope_slip)
+        error->all(FLERR, "cohesion bond/linear: 'envelope_cutoff on' and 'envelope_slip on' "
+                   "exclude each other; the default (both off) is the shifted envelope");
+      if (!(gap_tolerance >= 0.)) {
+        char msg[256];
+        snprintf(msg, sizeof(msg), "cohesion bond/linear: bond_gap_tolerance = %g m, but it "
+                 "must be >= 0 (0: only overlapping contacts bond)", gap_tolerance);
+        error->all(FLERR, msg);
+      }
+      envelope = envelope_cutoff ? SlakingBond::ENVELOPE_CUTOFF
+               : envelope_slip ? SlakingBond::ENVELOPE_SLIP : SlakingBond::ENVELOPE_SHIFTED;
+    }
+
+    void connectToProperties(PropertyRegistry & registry)
+    {
+      if (cmb->is_wall()) return;  // walls are never bonded: nothing to read
+
+      PairGran *pg = dynamic_cast<PairGran*>(force->pair);
+      if (!pg || !pg->contact_match("normal", "hooke/stiffness") ||
+          !pg->contact_match("tangential", "history"))
+        error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential history' "
+                   "(the paper's linear springs)");
+
+      registry.registerProperty("bondTensileStrength", &MODEL_PARAMS::createBondTensileStrength);
+      registry.registerProperty("bondShearStrength", &MODEL_PARAMS::createBondShearStrength);
+      registry.registerProperty("coeffFrict", &MODEL_PARAMS::createCoeffFrict);
+      registry.registerProperty("k_n", &MODEL_PARAMS::createKn);
+      registry.registerProperty("k_t", &MODEL_PARAMS::createKt);
+      registry.connect("bondTensileStrength", tensile_strength, "cohesion bond/linear");
+      registry.connect("bondShearStrength", shear_strength, "cohesion bond/linear");
+      registry.connect("coeffFrict", coeff_frict, "cohesion bond/linear");
+      registry.connect("k_n", k_n, "cohesion bond/linear");
+      registry.connect("k_t", k_t, "cohesion bond/linear");
+      if (absolute_damping) {
+        registry.registerProperty("gamman_abs", &MODEL_PARAMS::createGammanAbs);
+        registry.registerProperty("gammat_abs", &MODEL_PARAMS::createGammatAbs);
+        registry.connect("gamman_abs", gamma_n, "cohesion bond/linear");
+        registry.connect("gammat_abs", gamma_t, "cohesion bond/linear");
+      } else {
+        registry.registerProperty("gamman", &MODEL_PARAMS::createGamman);
+        registry.registerProperty("gammat", &MODEL_PARAMS::createGammat);
+        registry.connect("gamman", gamma_n, "cohesion bond/linear");
+        registry.connect("gammat", gamma_t, "cohesion bond/linear");
+      }
+
+      const int ntypes = atom->ntypes;
+      double max_reach = 0.;  // largest gap an intact bond can open before it breaks
+      for (int a = 1; a <= ntypes; a++)
+        for (int b = 1; b <= ntypes; b++) {
+          require_non_negative("bondTensileStrength", tensile_strength[a][b], a, b, "N");
+          require_non_negative("bondShearStrength", shear_strength[a][b], a, b, "N");
+          if (!(k_n[a][b] > 0.)) {
+            char msg[256];
+            snprintf(msg, sizeof(msg), "cohesion bond/linear: kn = %g for atom types %d %d, "
+                     "but a bond needs kn > 0", k_n[a][b], a, b);
+            error->all(FLERR, msg);
+          }
+          max_reach = std::max(max_reach, gap_tolerance + tensile_strength[a][b]*force->nktv2p/k_n[a][b]);
+        }
+
+      // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
+      // factor 2 leaves room for particles shrinking during a run. Bonds check
+      // it again every step (check_reach).
+      double rmin_local = 1e300, rmin = 1e300;
+      for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
+      MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
+      if (rmin < 1e300 && rmin > 0.)
+        neighbor->register_contact_dist_factor(1. + 2.*max_reach/(2.*rmin));
+
+      fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
+          "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
+          "cohesion bond/linear", false));
+      if (!fix_events) {
+        const char *arg[] = {"bondEvents", "all", "property/atom", "bondEvents", "vector",
+                             "yes", "no", "no", "0.", "0.", "0.", "0.", "0."};
+        fix_events = modify->add_fix_property_atom(13, const_cast<char**>(arg), "cohesion bond/linear");
+      }
+      fix_phase = modify->find_fix_style_strict("swell/shrink", 0);
+    }
+
+    void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+    void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+    void endSurfacesIntersect(SurfacesIntersectData&, ForceData&, ForceData&) {}
+
+    // Overlapping surfaces. The normal model has applied kn*delta + damping.
+    void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (sidata.is_wall || !sidata.contact_history) return;
+      double * const hist = &sidata.contact_history[history_offset];
+      const bool update_history = sidata.computeflag && sidata.shearupdate;
+
+      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
+        if (!formation_requested(sidata)) return;
+        form_bond(sidata, hist, 0.);
+      }
+      if (hist[SLOT_STATE] != SlakingBond::BOND_INTACT) return;
+
+      double * const tangential_shear = &sidata.contact_history[tangential_offset];
+      const double dt = update->dt;
+      const double * const en = sidata.en;
+      double * const shear = &hist[SLOT_SHEAR];
+      if (update_history) advance_shear(shear, sidata.vtr1, sidata.vtr2, sidata.vtr3, en, dt);
+
+      const SlakingBond::EnvelopeParams p = params(sidata.itype, sidata.jtype);
+      const double kn = sidata.kn, kt = sidata.kt;
+      const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
+      const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
+      const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
+      check_reach(sidata, hist, kn, p.tensile_strength);
+
+      // a gap bond is stress-free at its reference: add the pre-load difference
+      const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
+      sidata.Fn += fn_reference;
+      double F[3] = { fn_reference*en[0], fn_reference*en[1], fn_reference*en[2] };
+
+      if (update_history && v.state != SlakingBond::BOND_INTACT) {
+        // shear break in compression (a tension break needs a gap): Fn stays,
+        // the stock spring takes the capped shear from the next increment on
+        for (int k = 0; k < 3; k++) tangential_shear[k] = v.shear_scale*shear[k];
+        tangential_shear[0] -= sidata.vtr1*dt;
+        tangential_shear[1] -= sidata.vtr2*dt;
+        tangential_shear[2] -= sidata.vtr3*dt;
+        record_break(sidata, hist, v.state);
+        apply(sidata, F, i_forces, j_forces);
+        return;
+      }
+
+      if (update_history) {
+        for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
+        // stock spring: its own increment of this step brings it to exactly 0
+        tangential_shear[0] = -sidata.vtr1*dt;
+        tangential_shear[1] = -sidata.vtr2*dt;
+        tangential_shear[2] = -sidata.vtr3*dt;
+      }
+      hist[SLOT_NORMAL_FORCE] = fn_elastic;
+      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+      const double scale = update_history ? 1. : v.shear_scale;
+      for (int k = 0; k < 3; k++) F[k] -= kt*scale*shear[k];
+      if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
+      apply(sidata, F, i_forces, j_forces);
+    }
+
+    // Surfaces apart, within the contact distance: only bonds act here.
+    void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (scdata.is_wall || !scdata.contact_history) return;
+      double * const hist = &scdata.contact_history[history_offset];
+      const double r = std::sqrt(scdata.rsq);
+      const double deltan = scdata.radsum - r;
+
+      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
+        if (!formation_requested(scdata) || -deltan > gap_tolerance) return;
+        form_bond(scdata, hist, deltan);
+      }
+      if (hist[SLOT_STATE] != SlakingBond::BOND_INTACT) {
+        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
+        return;
+      }
+
+      const bool update_history = scdata.computeflag && scdata.shearupdate;
+      const int i = scdata.i, j = scdata.j;
+      const int itype = scdata.itype, jtype = scdata.jtype;
+      const double rinv = 1./r;
+      const double en[3] = { scdata.delta[0]*rinv, scdata.delta[1]*rinv, scdata.delta[2]*rinv };
+
+      // relative velocity at the contact point (midpoint of the gap), as the
+      // surface model computes it for overlapping pairs
+      const double * const vi = atom->v[i];
+      const double * const vj = atom->v[j];
+      const double * const wi = atom->omega[i];
+      const double * const wj = atom->omega[j];
+      const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
+      const double vn = vr[0]*en[0] + vr[1]*en[1] + vr[2]*en[2];
+      const double cri = scdata.radi - 0.5*deltan;
+      const double crj = scdata.radj - 0.5*deltan;
+      double wr[3];
+      for (int k = 0; k < 3; k++) wr[k] = (cri*wi[k] + crj*wj[k])*rinv;
+      const double * const d = scdata.delta;
+      const double vtr[3] = {
+        vr[0] - vn*en[0] - (d[2]*wr[1] - d[1]*wr[2]),
+        vr[1] - vn*en[1] - (d[0]*wr[2] - d[2]*wr[0]),
+        vr[2] - vn*en[2] - (d[1]*wr[0] - d[0]*wr[1]) };
+
+      const double dt = update->dt;
+      double * const shear = &hist[SLOT_SHEAR];
+      if (update_history) advance_shear(shear, vtr[0], vtr[1], vtr[2], en, dt);
+
+      const double kn = k_n[itype][jtype]/force->nktv2p;
+      const double kt = k_t[itype][jtype]/force->nktv2p;
+      const SlakingBond::EnvelopeParams p = params(itype, jtype);
+      const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
+      const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
+      const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
+      check_reach(scdata, hist, kn, p.tensile_strength);
+
+      if (update_history && v.state != SlakingBond::BOND_INTACT) {
+        // any break at a gap: no force from now on
+        record_break(scdata, hist, v.state);
+        for (int k = 0; k < 3; k++) shear[k] = 0.;
+        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
+        return;
+      }
+      if (update_history)
+        for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
+      const double scale = update_history ? 1. : v.shear_scale;
+
+      // viscous damping as the normal and tangential models apply it in contact
+      const double mi = atom->rmass[i], mj = atom->rmass[j];
+      const double meff = mi*mj/(mi + mj);
+      const double gn = absolute_damping ? gamma_n[itype][jtype] : meff*gamma_n[itype][jtype];
+      double gt = absolute_damping ? gamma_t[itype][jtype] : meff*gamma_t[itype][jtype];
+      if (!tangential_damping) gt = 0.;
+
+      const double fn = fn_elastic - gn*vn;
+      double F[3];
+      for (int k = 0; k < 3; k++) F[k] = fn*en[k] - kt*scale*shear[k] - gt*vtr[k];
+      hist[SLOT_NORMAL_FORCE] = fn_elastic;
+      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+
+      // tangential part makes the torques, about the contact point
+      const double ft[3] = { F[0] - fn*en[0], F[1] - fn*en[1], F[2] - fn*en[2] };
+      const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
+      for (int k = 0; k < 3; k++) {
+        i_forces.delta_F[k] += F[k];
+        j_forces.delta_F[k] -= F[k];
+        i_forces.delta_torque[k] -= cri*tor[k];
+        j_forces.delta_torque[k] -= crj*tor[k];
+      }
+      scdata.has_force_update = true;
+      if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
+    }
+
+  private:
+    ContactModelBase *cmb;
+    int history_offset;
+    int tangential_offset;
+    double **tensile_strength;
+    double **shear_strength;
+    double **coeff_frict;
+    double **k_n, **k_t, **gamma_n, **gamma_t;
+    bool envelope_cutoff, envelope_slip;
+    double gap_tolerance;
+    bool absolute_damping, tangential_damping;
+    SlakingBond::Envelope envelope;
+    FixPropertyAtom *fix_events;
+    Fix *fix_phase;
+
+    SlakingBond::EnvelopeParams params(int itype, int jtype) const
+    {
+      SlakingBond::EnvelopeParams p;
+      p.tensile_strength = tensile_strength[itype][jtype];
+      p.shear_strength = shear_strength[itype][jtype];
+      p.friction = coeff_frict[itype][jtype];
+      p.envelope = envelope;
+      return p;
+    }
+
+    void require_non_negative(const char *name, double value, int a, int b, const char *unit)
+    {
+      if (value >= 0.) return;
+      char msg[256];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: %s = %g %s for atom types %d %d, "
+               "but it must be >= 0", name, value, unit, a, b);
+      error->all(FLERR, msg);
+    }
+
+    // incremental shear spring of tangential history, rotated into the tangent plane
+    static void advance_shear(double *shear, double v1, double v2, double v3,
+                              const double *en, double dt)
+    {
+      shear[0] += v1*dt;
+      shear[1] += v2*dt;
+      shear[2] += v3*dt;
+      const double rsht = shear[0]*en[0] + shear[1]*en[1] + shear[2]*en[2];
+      for (int k = 0; k < 3; k++) shear[k] -= rsht*en[k];
+    }
+
+    bool formation_requested(const SurfacesCloseData & d) const
+    {
+      return d.computeflag && SlakingBond::formation_request(lmp).active;
+    }
+
+    // Each pair is seen on both ranks when it straddles them (newton off):
+    // count it where tag ordering says so, on the local atom i.
+    bool counts_here(const SurfacesCloseData & d) const
+    {
+      return d.j < atom->nlocal || atom->tag[d.i] > atom->tag[d.j];
+    }
+
+    // A new bond takes over the stock tangential spring, so forming it never
+    // changes a force; a gap bond records its gap as its stress-free reference.
+    void form_bond(SurfacesCloseData & d, double *hist, double ref_overlap)
+    {
+      double * const tangential_shear = &d.contact_history[tangential_offset];
+      hist[SLOT_STATE] = SlakingBond::BOND_INTACT;
+      hist[SLOT_REF_OVERLAP] = std::min(ref_overlap, 0.);
+      for (int k = 0; k < 3; k++) {
+        hist[SLOT_SHEAR + k] = ref_overlap < 0. ? 0. : tangential_shear[k];
+        tangential_shear[k] = 0.;
+      }
+      if (counts_here(d)) {
+        SlakingBond::FormationRequest &req = SlakingBond::formation_request(lmp);
+        req.formed_local++;
+        if (ref_overlap < 0.) req.formed_at_gap_local++;
+        fix_events->array_atom[d.i][SlakingBond::EVENT_FORMED] += 1.;
+      }
+    }
+
+    void record_break(SurfacesCloseData & d, double *hist, SlakingBond::BondState mode)
+    {
+      hist[SLOT_STATE] = mode;
+      hist[SLOT_REF_OVERLAP] = 0.;  // a broken pair is an ordinary contact
+      hist[SLOT_NORMAL_FORCE] = 0.;
+      hist[SLOT_TENSILE_CAPACITY] = 0.;
+      if (!counts_here(d)) return;
+      double * const events = fix_events->array_atom[d.i];
+      events[mode == SlakingBond::BOND_BROKEN_TENSION ? SlakingBond::EVENT_BROKEN_TENSION
+                                                       : SlakingBond::EVENT_BROKEN_SHEAR] += 1.;
+      if (fix_phase) {
+        const int phase = static_cast<int>(fix_phase->compute_vector(0));
+        if (phase == SlakingBond::PHASE_SWELLING) events[SlakingBond::EVENT_BROKEN_SWELLING] += 1.;
+        if (phase == SlakingBond::PHASE_SHRINKING) events[SlakingBond::EVENT_BROKEN_SHRINKING] += 1.;
+      }
+    }
+
+    // An intact bond must stay within the contact distance until it breaks.
+    void check_reach(const SurfacesCloseData & d, const double *hist, double kn, double t_mu)
+    {
+      const double reach = -hist[SLOT_REF_OVERLAP] + t_mu/kn;
+      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
+      if (reach < covered) return;
+      char msg[512];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
+               "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
+               "distance factor %g covers only %g m for these radii. Set 'neigh_modify "
+               "contact_distance_factor %g' (or larger) before the run.",
+               atom->tag[d.i], atom->tag[d.j], reach, neighbor->contactDistanceFactor, covered,
+               1. + 2.*reach/d.radsum);
+      error->one(FLERR, msg);
+    }
+
+    void apply(SurfacesIntersectData & sidata, const double *F, ForceData & i_forces, ForceData & j_forces)
+    {
+      const double * const en = sidata.en;
+      // the normal part has no lever arm; the tangential part makes the torques
+      const double fnorm = F[0]*en[0] + F[1]*en[1] + F[2]*en[2];
+      const double ft[3] = { F[0] - fnorm*en[0], F[1] - fnorm*en[1], F[2] - fnorm*en[2] };
+      const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
+      for (int k = 0; k < 3; k++) {
+        i_forces.delta_F[k] += F[k];
+        j_forces.delta_F[k] -= F[k];
+        i_forces.delta_torque[k] -= sidata.cri*tor[k];
+        j_forces.delta_torque[k] -= sidata.crj*tor[k];
+      }
+    }
+  };
+
+}
+}
+
+#endif // COHESION_MODEL_BOND_LINEAR_H_
+#endif

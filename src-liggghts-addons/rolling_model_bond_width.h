@@ -1,0 +1,200 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    rolling_friction bond/width: rolling resistance from a virtual contact of
+    width w = b*Dbar (b: rollingWidthRatio, Dbar = 2*Di*Dj/(Di+Dj), Di for a
+    wall). An incremental rolling spring (default stiffness kn*w^2/12 in 2D,
+    kn*w^2/16 in 3D) capped at (w/2)*Fn_eff, where Fn_eff = max(Fn,0)
+    unbonded and Fn + t_cap for an intact bond of cohesion bond/linear.
+    Works with cohesion off as a plain rolling resistance.
+
+    Physics: rolling_resistance_kernel.h. Docs: docs/rolling_bond_width.txt.
+------------------------------------------------------------------------- */
+
+#ifdef ROLLING_MODEL
+ROLLING_MODEL(ROLLING_BOND_WIDTH,bond/width,21)
+#else
+
+#ifndef ROLLING_MODEL_BOND_WIDTH_H_
+#define ROLLING_MODEL_BOND_WIDTH_H_
+
+#include "contact_models.h"
+#include "rolling_model_base.h"
+#include <cmath>
+#include <cstdio>
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "global_properties.h"
+#include "modify.h"
+#include "update.h"
+#include "bond_envelope_kernel.h"
+#include "rolling_resistance_kernel.h"
+
+namespace MODEL_PARAMS
+{
+  inline static MatrixProperty* createRollingWidthRatio(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingWidthRatio", caller); }
+
+  inline static MatrixProperty* createRollingStiffnessOverride(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingStiffnessOverride", caller); }
+
+  inline static MatrixProperty* createRollingDamping(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingViscousDamping", caller); }
+}
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+  template<>
+  class RollingModel<ROLLING_BOND_WIDTH> : public RollingModelBase {
+  public:
+    RollingModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
+      RollingModelBase(lmp, hsetup, c), cmb(c), bond_offset(-1),
+      width_ratio(NULL), stiffness_override(NULL), damping(NULL), k_n(NULL)
+    {
+      history_offset = hsetup->add_history_value("rolling_moment_x", "1");
+      hsetup->add_history_value("rolling_moment_y", "1");
+      hsetup->add_history_value("rolling_moment_z", "1");
+    }
+
+    void registerSettings(Settings &) {}
+
+    void postSettings(IContactHistorySetup *, ContactModelBase *)
+    {
+      // cohesion bond/linear registers this when it is the cohesion model
+      bond_offset = cmb->get_history_offset("bond_state");
+    }
+
+    void connectToProperties(PropertyRegistry & registry)
+    {
+      registry.registerProperty("rollingWidthRatio", &MODEL_PARAMS::createRollingWidthRatio);
+      registry.registerProperty("k_n", &MODEL_PARAMS::createKn);
+      registry.connect("rollingWidthRatio", width_ratio, "rolling_friction bond/width");
+      registry.connect("k_n", k_n, "rolling_friction bond/width");
+      const int ntypes = atom->ntypes;
+      check_matrix("rollingWidthRatio", width_ratio, ntypes, false, "");
+
+      stiffness_override = NULL;
+      if (modify->find_fix_property("rollingStiffnessOverride", "property/global", "peratomtypepair",
+                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
+        registry.registerProperty("rollingStiffnessOverride", &MODEL_PARAMS::createRollingStiffnessOverride);
+        registry.connect("rollingStiffnessOverride", stiffness_override, "rolling_friction bond/width");
+        check_matrix("rollingStiffnessOverride", stiffness_override, ntypes, true, " N*m/rad");
+      }
+      damping = NULL;
+      if (modify->find_fix_property("rollingViscousDamping", "property/global", "peratomtypepair",
+                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
+        registry.registerProperty("rollingViscousDamping", &MODEL_PARAMS::createRollingDamping);
+        registry.connect("rollingViscousDamping", damping, "rolling_friction bond/width");
+        check_matrix("rollingViscousDamping", damping, ntypes, false, " N*m*s/rad");
+      }
+    }
+
+    void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+    void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+
+    void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_ROLLING_MODEL;
+      const double * const hist = sidata.contact_history;
+      const bool bonded = bond_intact(hist);
+      const double fn_eff = bonded
+        ? SlakingRolling::effective_normal_force(bond_hist(hist)[BOND_NORMAL_FORCE], true,
+                                                 bond_hist(hist)[BOND_TENSILE_CAPACITY])
+        : SlakingRolling::effective_normal_force(sidata.Fn, false, 0.);
+      step(sidata, sidata.en, fn_eff, i_forces, j_forces);
+    }
+
+    // Apart: only an intact bond keeps a rolling moment.
+    void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
+    {
+      double * const moment = &scdata.contact_history[history_offset];
+      if (scdata.is_wall || !bond_intact(scdata.contact_history)) {
+        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_ROLLING_MODEL;
+        if (scdata.computeflag && scdata.shearupdate)
+          moment[0] = moment[1] = moment[2] = 0.;
+        return;
+      }
+      const double rinv = 1./std::sqrt(scdata.rsq);
+      const double en[3] = { scdata.delta[0]*rinv, scdata.delta[1]*rinv, scdata.delta[2]*rinv };
+      const double * const b = bond_hist(scdata.contact_history);
+      const double fn_eff = SlakingRolling::effective_normal_force(b[BOND_NORMAL_FORCE], true,
+                                                                   b[BOND_TENSILE_CAPACITY]);
+      step(scdata, en, fn_eff, i_forces, j_forces);
+      scdata.has_force_update = true;
+      if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_ROLLING_MODEL;
+    }
+
+  private:
+    // slots of cohesion bond/linear, relative to its bond_state slot
+    enum { BOND_NORMAL_FORCE = 5, BOND_TENSILE_CAPACITY = 6 };
+
+    ContactModelBase *cmb;
+    int history_offset;
+    int bond_offset;
+    double **width_ratio;
+    double **stiffness_override;
+    double **damping;
+    double **k_n;
+
+    const double *bond_hist(const double *hist) const { return &hist[bond_offset]; }
+
+    bool bond_intact(const double *hist) const
+    {
+      return bond_offset >= 0 && hist && hist[bond_offset] == SlakingBond::BOND_INTACT;
+    }
+
+    void check_matrix(const char *name, double **m, int ntypes, bool strictly_positive, const char *unit)
+    {
+      for (int a = 1; a <= ntypes; a++)
+        for (int b = 1; b <= ntypes; b++) {
+          const double v = m[a][b];
+          if (strictly_positive ? v > 0. : v >= 0.) continue;
+          char msg[256];
+          snprintf(msg, sizeof(msg), "rolling_friction bond/width: %s = %g%s for atom types %d %d, "
+                   "but it must be %s 0", name, v, unit, a, b, strictly_positive ? ">" : ">=");
+          error->all(FLERR, msg);
+        }
+    }
+
+    void step(SurfacesCloseData & d, const double *en, double fn_eff,
+              ForceData & i_forces, ForceData & j_forces)
+    {
+      const int i = d.i, j = d.j;
+      const int itype = d.itype, jtype = d.jtype;
+      const int dim = domain->dimension;
+      const double dbar = SlakingRolling::mean_diameter(2.*d.radi, 2.*d.radj, d.is_wall);
+      const double w = SlakingRolling::virtual_width(width_ratio[itype][jtype], dbar);
+      const double kn = k_n[itype][jtype]/force->nktv2p;
+      const double k_roll = stiffness_override ? stiffness_override[itype][jtype]
+                                               : SlakingRolling::default_rolling_stiffness(kn, w, dim);
+      const double c_roll = damping ? damping[itype][jtype] : 0.;
+
+      const double * const wi = atom->omega[i];
+      double rate[3] = { wi[0], wi[1], wi[2] };
+      if (!d.is_wall)
+        for (int k = 0; k < 3; k++) rate[k] -= atom->omega[j][k];
+      if (dim == 2) rate[0] = rate[1] = 0.;  // only the out-of-plane component acts
+
+      double * const moment = &d.contact_history[history_offset];
+      const SlakingRolling::RollingStep s = SlakingRolling::rolling_step(
+          moment, en, rate, update->dt, k_roll, SlakingRolling::moment_limit(w, fn_eff), c_roll);
+      if (d.computeflag && d.shearupdate)
+        for (int k = 0; k < 3; k++) moment[k] = s.moment[k];
+
+      const double area_ratio = d.is_wall ? d.area_ratio : 1.;
+      for (int k = 0; k < 3; k++) {
+        i_forces.delta_torque[k] -= s.total[k]*area_ratio;
+        if (!d.is_wall) j_forces.delta_torque[k] += s.total[k];
+      }
+    }
+  };
+
+}
+}
+
+#endif // ROLLING_MODEL_BOND_WIDTH_H_
+#endif
