@@ -15,7 +15,9 @@
 #include "bond_linear_formation.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
+#include "modify.h"
 #include "input.h"
 #include "pair_gran.h"
 #include "universe.h"
@@ -31,6 +33,13 @@ void FormBonds::command(int narg, char ** /*arg*/)
   if (!pg || !pg->contact_match("cohesion", "bond/linear"))
     error->all(FLERR, "form_bonds needs a bond-capable pair style: define 'pair_style gran "
                "model hooke/stiffness tangential history cohesion bond/linear ...' first");
+
+  // The pair style creates the per-atom event counts (bondEvents) at its first init,
+  // and LIGGGHTS sets a new fix's defaults after the setup force evaluation: give it
+  // that first setup before counting bonds in it.
+  Fix *events = modify->find_fix_property("bondEvents", "property/atom", "vector", 0, 0,
+                                          "form_bonds", false);
+  if (!events || events->just_created) input->one("run 0 post no");
 
   SlakingBond::FormationRequest &req = SlakingBond::formation_request(lmp);
   req.active = true;

@@ -179,10 +179,14 @@ namespace ContactModels {
         for (int k = 0; k < 3; k++) rate[k] -= atom->omega[j][k];
       if (dim == 2) rate[0] = rate[1] = 0.;  // only the out-of-plane component acts
 
+      // no increment in passes that may not change state (setup, compute
+      // pair/gran/local): they reproduce the moment of the last step
+      const bool update_history = d.computeflag && d.shearupdate;
       double * const moment = &d.contact_history[history_offset];
       const SlakingRolling::RollingStep s = SlakingRolling::rolling_step(
-          moment, en, rate, update->dt, k_roll, SlakingRolling::moment_limit(w, fn_eff), c_roll);
-      if (d.computeflag && d.shearupdate)
+          moment, en, rate, update_history ? update->dt : 0., k_roll,
+          SlakingRolling::moment_limit(w, fn_eff), c_roll);
+      if (update_history)
         for (int k = 0; k < 3; k++) moment[k] = s.moment[k];
 
       const double area_ratio = d.is_wall ? d.area_ratio : 1.;
