@@ -55,7 +55,7 @@ create_box 1 box
 
 def pair_script(separation, steps, velocity=(0.0, 0.0, 0.0), t_mu=100.0, c_mu=50.0, mu=MU,
                 settings="", bond=True, dt=1e-7, rolling="bond/width", cohesion="bond/linear",
-                extra_props="", omega=None, thermo_every=1, post=""):
+                extra_props="", omega=None, thermo_every=1, post="", dimension=3):
     """Atom 1 fixed at the origin, atom 2 at x = separation moved at constant velocity
     by fix move (no integration: no rotation unless omega is given). Thermo prints the
     centre distance, the force on atom 2, the bond counts and the torques."""
@@ -65,7 +65,7 @@ def pair_script(separation, steps, velocity=(0.0, 0.0, 0.0), t_mu=100.0, c_mu=50
     if omega is not None:
         spin = f"set atom 1 omega 0 0 {omega[0]}\nset atom 2 omega 0 0 {omega[1]}\n"
     props = properties(t_mu=t_mu, c_mu=c_mu, mu=mu) + extra_props
-    return header() + f"""create_atoms 1 single 0 0 0 units box
+    return header(dimension) + f"""create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {separation!r} 0 0 units box
 set atom * diameter {D} density {RHO}
 {spin}neighbor 2e-4 bin
@@ -90,10 +90,10 @@ run {steps}
 
 def normal_and_shear(block):
     """Fn (compression > 0) and |Ft| on the pair from atom 2's force, per thermo row."""
-    dx, dy = block["v_dx"], block["v_dy"]
+    dx, dy = block["dx"], block["dy"]
     r = np.hypot(dx, dy)
     ex, ey = dx / r, dy / r  # from atom 1 to atom 2
-    fx, fy = block["v_fx2"], block["v_fy2"]
+    fx, fy = block["fx2"], block["fy2"]
     fn = fx * ex + fy * ey
     ft = np.abs(-fx * ey + fy * ex)
     return fn, ft, r
@@ -132,6 +132,8 @@ set atom * diameter {D} density {RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0
 """
+    # rebuild every 10 steps: history must survive rebuilds, atoms migrate
+    setup += "neigh_modify every 10 check no\n"
     props = properties(t_mu=t_mu, c_mu=c_mu, gamman=0.0, gammat=0.0)
     body = props + pair_style() + "timestep 1e-8\nfix integr all nve/sphere\n"
     if not read_restart:

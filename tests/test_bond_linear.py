@@ -1,0 +1,336 @@
+"""Known-answer tests of cohesion bond/linear (linear contact bond) on single pairs and a
+small packing: tension and shear breaks on all three envelopes, gap bonds, no re-bonding,
+energy, MPI and restart identity, equality with stock LIGGGHTS when unbonded, bad input."""
+import numpy as np
+import pytest
+
+import bond_scenes as sc
+from bond_scenes import D, KN, KT, MU
+
+T_MU, C_MU = 100.0, 50.0
+PULL = 0.01    # m/s: 1e-9 m and 0.1 N of normal force per 1e-7 s step
+SHEAR = 0.01   # m/s: 0.025 N of shear force per step
+
+
+def rows(run, block=-1):
+    b = run.thermo[block]
+    fn, ft, r = sc.normal_and_shear(b)
+    return b, fn, ft, r
+
+
+# ----------------------------------------------------------------------------- tension
+
+@pytest.mark.parametrize("settings", ["", "envelope_slip on"])
+def test_tension_break_at_t_mu(run_liggghts, settings):
+    run = run_liggghts(sc.pair_script(D, 1200, velocity=(PULL, 0, 0), settings=settings))
+    assert "form_bonds: 1 bonds formed" in run.output
+    b, fn, ft, r = rows(run)
+    intact = b["bs[1]"] == 1
+    assert intact[0] and not intact[-1]
+    delta = D - r
+    # before the break: Fn = kn*delta, also at a gap (tension)
+    assert np.allclose(fn[intact], KN * delta[intact], rtol=0, atol=1e-6 * T_MU)
+    assert (delta[intact] < 0).sum() > 900
+    max_tension = -fn[intact].min()
+    assert abs(max_tension - T_MU) <= 0.01 * T_MU
+    # after it: no force at all, counted as a tensile break
+    assert np.all(fn[~intact] == 0) and np.all(ft[~intact] == 0)
+    assert b["bs[2]"][-1] == 1 and b["bs[3]"][-1] == 0 and b["bs[6]"][-1] == 1
+
+
+def test_gap_bond_is_stress_free_at_formation(run_liggghts):
+    gap = 5e-7
+    run = run_liggghts(sc.pair_script(D + gap, 1200, velocity=(PULL, 0, 0),
+                                      settings="bond_gap_tolerance 1e-6"))
+    assert "form_bonds: 1 bonds formed (1 of them across a gap)" in run.output
+    b, fn, ft, r = rows(run)
+    intact = b["bs[1]"] == 1
+    # the reference is the gap at formation: zero force there, kn*(delta + gap) later
+    assert abs(fn[0]) < 1e-6
+    assert np.allclose(fn[intact], KN * (D - r[intact] + gap), atol=1e-6 * T_MU)
+    assert abs(-fn[intact].min() - T_MU) <= 0.01 * T_MU
+    assert not intact[-1]
+
+
+def test_no_bond_beyond_gap_tolerance(run_liggghts):
+    run = run_liggghts(sc.pair_script(D + 5e-7, 10, settings="bond_gap_tolerance 4e-7"))
+    assert "form_bonds: 0 bonds formed" in run.output
+    run = run_liggghts(sc.pair_script(D + 5e-7, 10), subdir="default")
+    assert "form_bonds: 0 bonds formed" in run.output
+
+
+# ------------------------------------------------------------------------------- shear
+
+def shear_limit(envelope, fn):
+    if envelope == "cutoff":
+        return C_MU + MU * fn
+    if envelope == "slip":
+        return C_MU + MU * max(fn, 0.0)
+    return C_MU + MU * (fn + T_MU)
+
+
+ENVELOPE_SETTINGS = {"shifted": "", "cutoff": "envelope_cutoff on", "slip": "envelope_slip on"}
+
+
+def sheared_pair(fn_target, envelope, extra_steps=300, post=""):
+    """Bond at contact, pull to the normal force fn_target if it is a tension (bonds form
+    stress-free), then shear at constant speed at that fixed normal distance."""
+    separation = D - max(fn_target, 0.0) / KN
+    pull_steps = int(round(-min(fn_target, 0.0) / (KN * PULL * 1e-7)))
+    steps = int(shear_limit(envelope, fn_target) / (KT * SHEAR * 1e-7)) + extra_steps
+    shear = f"unfix mv\nfix shear a2 move linear 0 {SHEAR} 0\nrun {steps}\n"
+    return sc.pair_script(separation, pull_steps, velocity=(PULL, 0, 0),
+                          settings=ENVELOPE_SETTINGS[envelope], post=shear + post)
+
+
+@pytest.mark.parametrize("envelope", ["shifted", "cutoff"])
+@pytest.mark.parametrize("fn_target", [40.0, 10.0, -40.0])
+def test_shear_break_on_envelope(run_liggghts, envelope, fn_target):
+    run = run_liggghts(sheared_pair(fn_target, envelope))
+    b, fn, ft, r = rows(run)
+    intact = b["bs[1]"] == 1
+    assert intact[0] and not intact[-1]
+    last = np.nonzero(intact)[0][-1]
+    limit = shear_limit(envelope, fn[last])
+    # the last intact state lies on the envelope (within one step of loading)
+    assert ft[last] <= limit * (1 + 1e-9)
+    assert limit - ft[last] <= 0.01 * limit
+    assert b["bs[3]"][-1] == 1 and b["bs[2]"][-1] == 0
+    after = slice(last + 2, None)
+    if fn_target > 0:
+        # a frictional contact now: it slides at mu*Fn, Fn unchanged
+        assert np.allclose(ft[after], MU * fn[after], rtol=1e-6)
+        assert np.allclose(fn[after], KN * (D - r[after]), rtol=1e-9)
+    else:
+        assert np.all(fn[after] == 0) and np.all(ft[after] == 0)
+
+
+@pytest.mark.parametrize("fn_target", [40.0, -40.0])
+def test_slip_envelope_slides_bonded_then_breaks_in_tension(run_liggghts, fn_target):
+    pull_steps = int((T_MU + fn_target) / (KN * PULL * 1e-7)) + 300
+    post = f"unfix shear\nfix pull a2 move linear {PULL} 0 0\nrun {pull_steps}\n"
+    run = run_liggghts(sheared_pair(fn_target, "slip", extra_steps=1000, post=post))
+    b, fn, ft, r = rows(run, block=-2)
+    assert np.all(b["bs[1]"] == 1)  # sliding does not break it
+    assert np.allclose(ft[-500:], [shear_limit("slip", f) for f in fn[-500:]], rtol=1e-6)
+    b, fn, ft, r = rows(run, block=-1)
+    intact = b["bs[1]"] == 1
+    assert not intact[-1]
+    assert abs(-fn[intact].min() - T_MU) <= 0.01 * T_MU
+    assert b["bs[2]"][-1] == 1 and b["bs[3]"][-1] == 0
+
+
+def test_no_rebonding_after_break(run_liggghts):
+    post = ("unfix mv\nfix back a2 move linear -0.01 0 0\nrun 1500\n"
+            "unfix back\nfix again a2 move linear 0.01 0 0\nrun 1500\n")
+    run = run_liggghts(sc.pair_script(D, 1200, velocity=(PULL, 0, 0), post=post))
+    for block in (-2, -1):
+        b, fn, ft, r = rows(run, block)
+        assert np.all(b["bs[1]"] == 0)
+        delta = D - r
+        # an unbonded contact: kn*delta in overlap, nothing at a gap, never tension
+        assert fn.min() >= 0.0
+        assert np.allclose(fn, np.where(delta > 0, KN * delta, 0.0), atol=1e-9)
+        assert (delta > 0).any() and (delta < 0).any()
+    assert run.thermo[-1]["bs[6]"][-1] == 1 and run.thermo[-1]["bs[2]"][-1] == 1
+
+
+# ------------------------------------------------------------------------------ energy
+
+def free_pair_script(v_rel, steps, dt=1e-9, thermo=7):
+    return sc.header() + f"""create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {D} 0 0 units box
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties()}{sc.pair_style()}timestep {dt}
+group a1 id 1
+group a2 id 2
+fix integr all nve/sphere
+form_bonds
+velocity a1 set {-v_rel / 2} 0 0
+velocity a2 set {v_rel / 2} 0 0
+compute bs all bond/stats
+variable delta equal {D}-(x[2]-x[1])
+variable epot equal 0.5*{KN}*v_delta*v_delta*(c_bs[1]>0)
+variable etot equal ke+v_epot
+thermo_style custom step ke v_epot v_etot v_delta c_bs[1]
+thermo_modify format float %.15g
+thermo {thermo}
+run {steps}
+"""
+
+
+def test_bonded_oscillation_conserves_energy(run_liggghts):
+    run = run_liggghts(free_pair_script(4.0, 100000))
+    b = run.last_thermo()
+    assert np.all(b["bs[1]"] == 1)
+    # it really swings through overlap and gap (tension carried by the bond)
+    assert b["delta"].min() < -2e-7 and b["delta"].max() > 2e-7
+    e = b["etot"]
+    assert np.max(np.abs(e - e[0])) / e[0] < 1e-4
+
+
+def test_breaking_bond_releases_no_more_than_it_stored(run_liggghts):
+    run = run_liggghts(free_pair_script(20.0, 3000, thermo=1))
+    b = run.last_thermo()
+    assert b["bs[1]"][-1] == 0
+    ke0, ke_end = b["KinEng"][0], b["KinEng"][-1]
+    stored_at_break = 0.5 * T_MU**2 / KN
+    assert ke_end <= ke0 * (1 + 1e-9)
+    assert ke_end >= ke0 - stored_at_break * 1.01
+
+
+# ----------------------------------------------------------------- MPI and restarts
+
+def step_row(run, step):
+    b = run.thermo[-1]
+    k = int(np.nonzero(b["Step"] == step)[0][0])
+    return {name: col[k] for name, col in b.items()}
+
+
+def assert_same_state(a, b):
+    for col in ("bs[1]", "bs[2]", "bs[3]", "bs[6]"):
+        assert a[col] == b[col], col
+    for col in ("fsum", "KinEng"):
+        assert abs(a[col] - b[col]) <= 1e-9 * abs(a[col]), col
+
+
+def test_serial_two_ranks_and_restart_agree(run_liggghts):
+    """A bonded periodic packing with a drift along x: rows of atoms sit 1e-6 m below the
+    rank boundary x = Lx/2 and cross it after ~50 steps (migration at the rebuilds every 10
+    steps); random velocities break about a quarter of the bonds."""
+    serial = run_liggghts(sc.lattice_script(thermal=1.0), subdir="serial")
+    two = run_liggghts(sc.lattice_script(thermal=1.0), nprocs=2, subdir="mpi")
+    assert "2 by 1 by 1 MPI processor grid" in two.output
+    first = run_liggghts(sc.lattice_script(thermal=1.0, restart_at=150), subdir="restart")
+    second = run_liggghts(sc.lattice_script(thermal=1.0, steps=150, read_restart="state.restart"),
+                          subdir="restart")
+    end_serial = step_row(serial, 300)
+    assert end_serial["bs[6]"] == 432
+    assert 0 < end_serial["bs[2]"] + end_serial["bs[3]"] < 432
+    assert (end_serial["bs[1]"] + end_serial["bs[2]"] + end_serial["bs[3]"]
+            == end_serial["bs[6]"])
+    for step in (50, 150, 250, 300):
+        assert_same_state(step_row(serial, step), step_row(two, step))
+    for step in (200, 300):
+        assert_same_state(step_row(serial, step), step_row(second, step))
+    assert_same_state(step_row(first, 150), step_row(second, 150))
+
+
+def test_long_run_bond_count_serial_vs_two_ranks(run_liggghts):
+    """Chaos lets serial and parallel runs drift apart over a long run: the bond count must
+    still agree within 2 % of the bonds formed."""
+    script = sc.lattice_script(thermal=1.0, steps=3000)
+    serial = run_liggghts(script, subdir="serial")
+    two = run_liggghts(script, nprocs=2, subdir="mpi")
+    a, b = step_row(serial, 3000), step_row(two, 3000)
+    assert abs(a["bs[1]"] - b["bs[1]"]) <= 0.02 * a["bs[6]"]
+    for r in (a, b):
+        assert r["bs[1]"] + r["bs[2]"] + r["bs[3]"] == r["bs[6]"]
+
+
+# ------------------------------------------------------------- unbonded == stock model
+
+def settling_script(cohesion, rolling="off", cdf=1.01, steps=3000):
+    """27 spheres dropped in a loose lattice onto a primitive wall; nothing is bonded."""
+    return sc.header(boundary="p p f") + f"""lattice sc {1.3 * D}
+region lat block 2 5 2 5 2 5
+create_atoms 1 region lat
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0 contact_distance_factor {cdf}
+{sc.properties(gamman=2e3, gammat=1e3)}{sc.pair_style(cohesion, rolling)}timestep 1e-7
+fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
+fix floor all wall/gran model hooke/stiffness tangential history cohesion {cohesion} primitive type 1 zplane 0.0
+fix integr all nve/sphere
+variable vs atom 0.05*sin(7919*x+104729*y)
+velocity all set v_vs v_vs 0.0
+compute zs all reduce sum z
+variable vz atom vz*vz
+compute vzs all reduce sum v_vz
+thermo_style custom step ke c_zs c_vzs
+thermo_modify format float %.15g
+thermo 100
+run {steps}
+"""
+
+
+@pytest.mark.stock
+def test_unbonded_contact_is_stock_tangential_history(run_liggghts, stock_bin):
+    ours = run_liggghts(settling_script("bond/linear").replace("cohesion bond/linear primitive",
+                                                               "cohesion off primitive"))
+    ours_off = run_liggghts(settling_script("off"), subdir="off")
+    stock = run_liggghts(settling_script("off"), subdir="stock", binary=stock_bin)
+    a, b, c = ours.last_thermo(), ours_off.last_thermo(), stock.last_thermo()
+    assert a["KinEng"].max() > 0 and (b["zs"][-1] < b["zs"][0])
+    # same binary: bit for bit
+    for col in ("KinEng", "zs", "vzs"):
+        assert np.array_equal(a[col], b[col]), col
+    # stock binary (other compiler flags): same physics to rounding
+    for col in ("KinEng", "zs", "vzs"):
+        assert np.allclose(a[col], c[col], rtol=1e-6, atol=1e-12), col
+
+
+def test_walls_with_bond_model_are_unbonded(run_liggghts):
+    """fix wall/gran accepts the bond cohesion model; walls never bond."""
+    script = settling_script("bond/linear", steps=1000).replace(
+        "thermo 100", "compute bs all bond/stats\nthermo 100\nform_bonds")
+    run = run_liggghts(script)
+    ref = run_liggghts(settling_script("bond/linear", steps=1000), subdir="ref")
+    assert "form_bonds: 0 bonds formed" in run.output
+    assert np.array_equal(run.thermo[-1]["KinEng"], ref.thermo[-1]["KinEng"])
+
+
+# ---------------------------------------------------------------------- bad input
+
+BAD_INPUTS = [
+    ("negative tensile strength",
+     lambda s: s.replace("bondTensileStrength peratomtypepair 1 100.0",
+                         "bondTensileStrength peratomtypepair 1 -5.0"),
+     ["bondTensileStrength = -5", ">= 0"]),
+    ("negative shear strength",
+     lambda s: s.replace("bondShearStrength peratomtypepair 1 50.0",
+                         "bondShearStrength peratomtypepair 1 -1.0"),
+     ["bondShearStrength = -1", ">= 0"]),
+    ("missing tensile strength",
+     lambda s: s.replace("fix bondTensileStrength", "#"),
+     ["bondTensileStrength"]),
+    ("both envelopes",
+     lambda s: s.replace("rolling_friction bond/width ",
+                         "rolling_friction bond/width envelope_cutoff on envelope_slip on"),
+     ["envelope_cutoff", "envelope_slip"]),
+    ("negative gap tolerance",
+     lambda s: s.replace("rolling_friction bond/width ",
+                         "rolling_friction bond/width bond_gap_tolerance -1e-6"),
+     ["bond_gap_tolerance = -1e-06", ">= 0"]),
+    ("form_bonds without bond model",
+     lambda s: s.replace("cohesion bond/linear", "cohesion off"),
+     ["form_bonds", "cohesion bond/linear"]),
+    ("Hertz springs",
+     lambda s: s.replace("model hooke/stiffness", "model hertz").replace(
+         "pair_style", "fix Y all property/global youngsModulus peratomtype 1e9\n"
+         "fix P all property/global poissonsRatio peratomtype 0.3\n"
+         "fix e all property/global coefficientRestitution peratomtypepair 1 0.9\npair_style", 1),
+     ["hooke/stiffness"]),
+    ("negative width ratio",
+     lambda s: s.replace("rollingWidthRatio peratomtypepair 1 0.1",
+                         "rollingWidthRatio peratomtypepair 1 -0.1"),
+     ["rollingWidthRatio = -0.1", ">= 0"]),
+    ("zero rolling stiffness",
+     lambda s: s.replace("pair_style",
+                         "fix krs all property/global rollingStiffnessOverride peratomtypepair 1 0\n"
+                         "pair_style", 1),
+     ["rollingStiffnessOverride = 0", "> 0"]),
+]
+
+
+@pytest.mark.parametrize("name,edit,words", BAD_INPUTS, ids=[b[0] for b in BAD_INPUTS])
+def test_bad_input_is_a_clear_error(run_liggghts, name, edit, words):
+    script = edit(sc.pair_script(D, 10))
+    run = run_liggghts(script, check=False)
+    assert run.returncode != 0
+    msg = run.error_message()
+    assert msg, run.output[-2000:]
+    for w in words:
+        assert w in msg, msg
