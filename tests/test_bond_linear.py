@@ -232,24 +232,28 @@ def test_long_run_bond_count_serial_vs_two_ranks(run_liggghts):
 
 # ------------------------------------------------------------- unbonded == stock model
 
-def settling_script(cohesion, rolling="off", cdf=1.01, steps=3000):
-    """27 spheres dropped in a loose lattice onto a primitive wall; nothing is bonded."""
-    return sc.header(boundary="p p f") + f"""lattice sc {1.3 * D}
-region lat block 2 5 2 5 2 5
+def settling_script(cohesion, rolling="off", cdf=1.01, steps=2000):
+    """27 spheres in a lattice that overlaps by 5e-7 m (50 N) each other and a primitive
+    floor, with random velocities: they push apart, slide and spin. Nothing is bonded."""
+    a = 0.9995 * D
+    return sc.header(boundary="p p f") + f"""lattice sc {a} origin 0.5 0.5 {(0.5 * D - 5e-7) / a}
+region lat block 0 {3 * a} 0 {3 * a} 0 {3 * a} units box
 create_atoms 1 region lat
 set atom * diameter {D} density {sc.RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0 contact_distance_factor {cdf}
-{sc.properties(gamman=2e3, gammat=1e3)}{sc.pair_style(cohesion, rolling)}timestep 1e-7
+{sc.properties(gamman=2e3, gammat=1e3)}{sc.pair_style(cohesion, rolling)}timestep 1e-8
 fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
 fix floor all wall/gran model hooke/stiffness tangential history cohesion {cohesion} primitive type 1 zplane 0.0
 fix integr all nve/sphere
-variable vs atom 0.05*sin(7919*x+104729*y)
-velocity all set v_vs v_vs 0.0
+variable vx atom 0.05*sin(7919*x+104729*y+1299709*z)
+variable vy atom 0.05*sin(15485863*x+32452843*y+49979687*z)
+velocity all set v_vx v_vy 0.0
+compute er all erotate/sphere
 compute zs all reduce sum z
 variable vz atom vz*vz
 compute vzs all reduce sum v_vz
-thermo_style custom step ke c_zs c_vzs
+thermo_style custom step ke c_er c_zs c_vzs
 thermo_modify format float %.15g
 thermo 100
 run {steps}
@@ -263,23 +267,40 @@ def test_unbonded_contact_is_stock_tangential_history(run_liggghts, stock_bin):
     ours_off = run_liggghts(settling_script("off"), subdir="off")
     stock = run_liggghts(settling_script("off"), subdir="stock", binary=stock_bin)
     a, b, c = ours.last_thermo(), ours_off.last_thermo(), stock.last_thermo()
-    assert a["KinEng"].max() > 0 and (b["zs"][-1] < b["zs"][0])
+    # the scene exercises the contact law: friction spins the spheres up
+    assert a["er"][-1] > 1e-3 * a["KinEng"].max() > 0
     # same binary: bit for bit
-    for col in ("KinEng", "zs", "vzs"):
+    for col in ("KinEng", "er", "zs", "vzs"):
         assert np.array_equal(a[col], b[col]), col
     # stock binary (other compiler flags): same physics to rounding
-    for col in ("KinEng", "zs", "vzs"):
+    for col in ("KinEng", "er", "zs", "vzs"):
         assert np.allclose(a[col], c[col], rtol=1e-6, atol=1e-12), col
 
 
 def test_walls_with_bond_model_are_unbonded(run_liggghts):
-    """fix wall/gran accepts the bond cohesion model; walls never bond."""
-    script = settling_script("bond/linear", steps=1000).replace(
-        "thermo 100", "compute bs all bond/stats\nthermo 100\nform_bonds")
+    """fix wall/gran accepts the bond models; walls never bond: a sphere pressed 5e-7 m into
+    the floor is pushed off with all the stored energy 0.5*kn*delta^2 and flies away."""
+    overlap = 5e-7
+    script = sc.header(boundary="p p f") + f"""create_atoms 1 single 0 0 {0.5 * D - overlap} units box
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties()}{sc.pair_style()}timestep 1e-9
+fix floor all wall/gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
+fix integr all nve/sphere
+form_bonds
+compute bs all bond/stats
+variable zz equal z[1]
+thermo_style custom step ke v_zz c_bs[1]
+thermo_modify format float %.15g
+thermo 100
+run 3000
+"""
     run = run_liggghts(script)
-    ref = run_liggghts(settling_script("bond/linear", steps=1000), subdir="ref")
     assert "form_bonds: 0 bonds formed" in run.output
-    assert np.array_equal(run.thermo[-1]["KinEng"], ref.thermo[-1]["KinEng"])
+    b = run.last_thermo()
+    assert b["zz"][-1] > 0.5 * D + 1e-6
+    assert abs(b["KinEng"][-1] - 0.5 * KN * overlap**2) <= 1e-4 * 0.5 * KN * overlap**2
 
 
 # ---------------------------------------------------------------------- bad input
