@@ -74,7 +74,8 @@ namespace ContactModels {
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
       absolute_damping(false), tangential_damping(true),
-      fix_events(NULL), fix_phase(NULL)
+      fix_events(NULL), fix_phase(NULL),
+      request(&SlakingBond::formation_request(lmp))
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
@@ -246,11 +247,12 @@ namespace ContactModels {
     {
       if (scdata.is_wall || !scdata.contact_history) return;
       double * const hist = &scdata.contact_history[history_offset];
+      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE && !formation_requested(scdata)) return;
       const double r = std::sqrt(scdata.rsq);
       const double deltan = scdata.radsum - r;
 
       if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
-        if (!formation_requested(scdata) || -deltan > gap_tolerance) return;
+        if (-deltan > gap_tolerance) return;
         form_bond(scdata, hist, deltan);
       }
       if (hist[SLOT_STATE] != SlakingBond::BOND_INTACT) {
@@ -345,6 +347,7 @@ namespace ContactModels {
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
+    SlakingBond::FormationRequest *request;  // stable: map elements never move
 
     SlakingBond::EnvelopeParams params(int itype, int jtype) const
     {
@@ -378,7 +381,7 @@ namespace ContactModels {
 
     bool formation_requested(const SurfacesCloseData & d) const
     {
-      return d.computeflag && SlakingBond::formation_request(lmp).active;
+      return d.computeflag && request->active;
     }
 
     // Each pair is seen on both ranks when it straddles them (newton off):
@@ -400,9 +403,8 @@ namespace ContactModels {
         tangential_shear[k] = 0.;
       }
       if (counts_here(d)) {
-        SlakingBond::FormationRequest &req = SlakingBond::formation_request(lmp);
-        req.formed_local++;
-        if (ref_overlap < 0.) req.formed_at_gap_local++;
+        request->formed_local++;
+        if (ref_overlap < 0.) request->formed_at_gap_local++;
         fix_events->array_atom[d.i][SlakingBond::EVENT_FORMED] += 1.;
       }
     }
