@@ -103,7 +103,7 @@ def run(script: str, workdir: Path, nprocs: int = 1, binary: Path = OUR_BINARY,
     if nprocs > 1:
         cmd = [shutil.which("mpirun") or "mpirun", "-np", str(nprocs)] + cmd
     proc = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True, timeout=timeout,
+                          stderr=subprocess.STDOUT, text=True, errors="replace", timeout=timeout,
                           stdin=subprocess.DEVNULL)
     result = Run(proc.returncode, proc.stdout, workdir, parse_thermo(proc.stdout))
     if check and proc.returncode != 0:

@@ -1,0 +1,102 @@
+"""fix check/timestep/linear: a stable step stays bounded; an unstable one is stopped
+before the first step, and without the check the same setting really blows up.
+
+Invariant: velocity Verlet on a linear spring is stable iff dt < 2*sqrt(m_eff/kn).
+"""
+import math
+
+import numpy as np
+import pytest
+
+KN = 1e6
+DENSITY = 2500.0
+DIAMETER = 0.002
+MASS = DENSITY * math.pi / 6 * DIAMETER ** 3
+DT_CRIT = 2 * math.sqrt(MASS / 2 / KN)
+
+PAIR = """
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 box
+create_atoms 1 single -0.00099 0 0 units box
+create_atoms 1 single  0.00099 0 0 units box
+set group all diameter {d} density {rho}
+neighbor 0.001 bin
+neigh_modify delay 0
+fix kn all property/global kn peratomtypepair 1 {kn}
+fix kt all property/global kt peratomtypepair 1 {kt}
+fix gn all property/global gamman_abs peratomtypepair 1 0.0
+fix gt all property/global gammat_abs peratomtypepair 1 0.0
+fix mu all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hooke/stiffness tangential history absolute_damping on
+pair_coeff * *
+fix integrate all nve/sphere
+{check}
+timestep {dt}
+thermo_style custom step ke
+thermo_modify format float %.10g norm no
+thermo 10
+run {steps}
+"""
+
+
+def pair_script(dt_fraction, check=True, steps=200, extra=""):
+    check_line = f"fix dtcheck all check/timestep/linear every 10 {extra}" if check else ""
+    return PAIR.format(d=DIAMETER, rho=DENSITY, kn=KN, kt=0.8 * KN, dt=dt_fraction * DT_CRIT,
+                       check=check_line, steps=steps)
+
+
+def test_stable_step_keeps_the_pair_oscillation_bounded(run_liggghts):
+    # Stored spring energy at start: 0.5*kn*overlap^2 with overlap 2e-5 m.
+    stored = 0.5 * KN * (2e-5) ** 2
+    run = run_liggghts(pair_script(0.1, steps=2000))
+    ke = run.last_thermo()["KinEng"]
+    assert np.all(np.isfinite(ke))
+    # The pair is pushed apart once: kinetic energy never exceeds what the spring stored.
+    assert ke.max() <= stored * (1 + 1e-3)
+    assert ke[-1] == pytest.approx(stored, rel=1e-2)
+    assert "WARNING" not in run.output
+
+
+def test_unstable_step_is_stopped_before_the_first_step(run_liggghts):
+    run = run_liggghts(pair_script(1.2), check=False)
+    assert run.returncode != 0
+    message = run.error_message()
+    assert "check/timestep/linear" in message and "critical step" in message
+    assert "Reduce 'timestep'" in message
+    assert "nan" not in run.output.lower()
+
+
+def test_same_unstable_step_without_the_check_really_gains_energy(run_liggghts):
+    stored = 0.5 * KN * (2e-5) ** 2
+    run = run_liggghts(pair_script(1.2, check=False), check=False)
+    ke = run.last_thermo()["KinEng"]
+    # Zero damping: an accurate integration releases exactly the stored energy (see the
+    # stable test). Beyond the limit the release creates energy (measured: +44%).
+    assert not np.all(np.isfinite(ke)) or ke.max() > 1.2 * stored
+
+
+def test_step_between_warn_and_error_fraction_warns_once(run_liggghts):
+    run = run_liggghts(pair_script(0.5, steps=100))
+    assert run.output.count("check/timestep/linear: time step") == 1
+
+
+@pytest.mark.parametrize("args, keyword", [
+    ("warn_fraction -1", "warn_fraction"),
+    ("error_fraction abc", "error_fraction"),
+    ("every 0", "every"),
+    ("warn_fraction 2 error_fraction 1", "warn_fraction"),
+    ("frobnicate 3", "frobnicate"),
+    ("every", "every"),
+])
+def test_bad_arguments_name_the_keyword(run_liggghts, args, keyword):
+    script = pair_script(0.1).replace("check/timestep/linear every 10 ",
+                                      f"check/timestep/linear {args}")
+    run = run_liggghts(script, check=False)
+    assert run.returncode != 0
+    assert keyword in run.error_message()
