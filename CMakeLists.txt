@@ -13,6 +13,8 @@ set(LIGGGHTS_DOWNLOAD_DIR "$ENV{HOME}/.cache/slaking-dem" CACHE PATH
     "Where the downloaded tarball is cached between builds.")
 option(SLAKING_NATIVE "Compile with -march=native (binaries are then not portable)" OFF)
 option(SLAKING_UNIT_TESTS "Build the GoogleTest unit tests of the physics kernels" ON)
+set(SLAKING_MODEL_WHITELIST ${CMAKE_CURRENT_SOURCE_DIR}/src-liggghts-addons/contact_models.whitelist
+    CACHE STRING "The contact-model combinations to compile; 'upstream' for LIGGGHTS' generated default list")
 
 set(LIGGGHTS_TARBALL_NAME liggghts_3.8.0+repack1.orig.tar.xz)
 set(LIGGGHTS_TARBALL_SHA256 c18721d9a870c5170f03b91e4f1ffe13335c66ed1f0ff2c64ebd3be91c37867a)
@@ -104,7 +106,11 @@ foreach(f ${ADDON_FILES})
   configure_file(${f} ${WORK_SRC}/${name} COPYONLY)
 endforeach()
 # The compiled contact-model combinations: our documented list replaces upstream's.
-configure_file(${ADDONS_DIR}/contact_models.whitelist ${WORK_SRC}/style_contact_model.whitelist COPYONLY)
+if(SLAKING_MODEL_WHITELIST STREQUAL "upstream")
+  file(REMOVE ${WORK_SRC}/style_contact_model.whitelist)
+else()
+  configure_file(${SLAKING_MODEL_WHITELIST} ${WORK_SRC}/style_contact_model.whitelist COPYONLY)
+endif()
 
 foreach(what style models)
   execute_process(COMMAND sh Make.sh ${what} WORKING_DIRECTORY ${WORK_SRC}
