@@ -1,0 +1,576 @@
+/* ----------------------------------------------------------------------
+    Slaking add-on for LIGGGHTS 3.8.0: fix swell/shrink.
+
+    This file is part of an extension of LIGGGHTS, which is open-source,
+    distributed under the terms of the GNU Public License, version 2 or
+    later. It is distributed in the hope that it will be useful, but
+    WITHOUT ANY WARRANTY; without even the implied warranty of
+    MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.
+
+    Documentation: docs/fix_swell_shrink.txt
+------------------------------------------------------------------------- */
+
+#include "fix_swell_shrink.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_property_atom.h"
+#include "group.h"
+#include "math_const.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using MathConst::MY_PI;
+
+namespace {
+
+enum GlobalOutput {
+  OUT_PHASE = 0,            // f_ID[1]: phase code (SwellShrink::Phase)
+  OUT_CYCLE = 1,            // f_ID[2]: 1-based cycle, 0 before the start
+  OUT_MEAN_SCALE = 2,       // f_ID[3]: mean D/D_ini over the group
+  OUT_TIME_TO_CHANGE = 3,   // f_ID[4]: time to the next phase change
+  OUT_SCHEDULE_TIME = 4,    // f_ID[5]: the fix's schedule clock
+  OUT_FORCED_REBUILDS = 5,  // f_ID[6]: neighbour rebuilds forced by growth
+  N_OUTPUTS = 6
+};
+
+const int RESTART_VERSION = 1;
+
+}  // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixSwellShrink::FixSwellShrink(LAMMPS *lmp, int narg, char **arg) :
+  Fix(lmp, narg, arg),
+  keep_density_(false),
+  fix_dini_(NULL),
+  dini_id_(NULL),
+  clock_time_(0.),
+  clock_step_(update->ntimestep),
+  clock_dt_(update->dt),
+  applied_relative_diameter_(1.),
+  idle_until_(-std::numeric_limits<double>::infinity()),
+  own_skin_check_(false),
+  x_build_(NULL),
+  r_build_(NULL),
+  nmax_build_(0),
+  forced_rebuilds_run_(0),
+  forced_rebuilds_total_(0)
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "Fix swell/shrink needs per-particle radius and mass: "
+                      "use atom_style sphere or granular");
+
+  parse_args(narg, arg);
+
+  rad_mass_vary_flag = 1;   // radius, rmass, density go to ghosts every step
+  force_reneighbor = 1;     // growth may force a neighbour-list rebuild
+  next_reneighbor = -1;
+  restart_global = 1;
+  vector_flag = 1;
+  size_vector = N_OUTPUTS;
+  global_freq = 1;
+  extvector = 0;
+
+  const std::string dini = std::string("swell_dini_") + id;
+  dini_id_ = new char[dini.size() + 1];
+  strcpy(dini_id_, dini.c_str());
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixSwellShrink::~FixSwellShrink()
+{
+  delete [] dini_id_;
+  memory->destroy(x_build_);
+  memory->destroy(r_build_);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSwellShrink::number_arg(const char *keyword, const char *value)
+{
+  char *end = NULL;
+  const double v = strtod(value, &end);
+  if (end == value || *end != '\0' || !std::isfinite(v)) {
+    const std::string msg = std::string("Fix swell/shrink: keyword ") + keyword +
+                            " needs a finite number, got '" + value + "'";
+    error->all(FLERR, msg.c_str());
+  }
+  return v;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::parse_args(int narg, char **arg)
+{
+  SwellShrink::SwellScheduleParams p;
+  bool have_alpha_sw = false, have_T_sw = false, have_alpha_sh = false, have_T_sh = false;
+  bool have_ramp = false, have_dwell = false;
+  const char *table_file = NULL;
+  double cycles_value = 1.;
+
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    const bool known =
+      !strcmp(key, "alpha_sw") || !strcmp(key, "T_sw") || !strcmp(key, "alpha_sh") ||
+      !strcmp(key, "T_sh") || !strcmp(key, "cycles") || !strcmp(key, "start") ||
+      !strcmp(key, "dwell_wet") || !strcmp(key, "dwell_dry") || !strcmp(key, "ramp") ||
+      !strcmp(key, "table") || !strcmp(key, "mass") || !strcmp(key, "density");
+    if (!known) {
+      const std::string msg = std::string("Fix swell/shrink: unknown keyword '") + key +
+        "': allowed are alpha_sw, T_sw, alpha_sh, T_sh, cycles, start, dwell_wet, "
+        "dwell_dry, ramp, table, mass, density";
+      error->all(FLERR, msg.c_str());
+    }
+    if (iarg + 1 >= narg) {
+      const std::string msg = std::string("Fix swell/shrink: keyword ") + key +
+                              " needs a value";
+      error->all(FLERR, msg.c_str());
+    }
+    const char *val = arg[iarg+1];
+    if (!strcmp(key, "alpha_sw")) { p.alpha_sw = number_arg(key, val); have_alpha_sw = true; }
+    else if (!strcmp(key, "T_sw")) { p.T_sw = number_arg(key, val); have_T_sw = true; }
+    else if (!strcmp(key, "alpha_sh")) { p.alpha_sh = number_arg(key, val); have_alpha_sh = true; }
+    else if (!strcmp(key, "T_sh")) { p.T_sh = number_arg(key, val); have_T_sh = true; }
+    else if (!strcmp(key, "start")) p.start_time = number_arg(key, val);
+    else if (!strcmp(key, "dwell_wet")) { p.dwell_wet = number_arg(key, val); have_dwell = true; }
+    else if (!strcmp(key, "dwell_dry")) { p.dwell_dry = number_arg(key, val); have_dwell = true; }
+    else if (!strcmp(key, "ramp")) { p.ramp_time = number_arg(key, val); have_ramp = true; }
+    else if (!strcmp(key, "table")) table_file = val;
+    else if (!strcmp(key, "cycles")) {
+      cycles_value = number_arg(key, val);
+      if (cycles_value != std::floor(cycles_value) || cycles_value < 1. || cycles_value > 1e9) {
+        const std::string msg = std::string("Fix swell/shrink: cycles = ") + val +
+                                ": allowed is an integer >= 1";
+        error->all(FLERR, msg.c_str());
+      }
+    }
+    else if (!strcmp(key, "mass") || !strcmp(key, "density")) {
+      if (strcmp(val, "constant")) {
+        const std::string msg = std::string("Fix swell/shrink: ") + key + " " + val +
+          ": allowed are 'mass constant' (default) or 'density constant'";
+        error->all(FLERR, msg.c_str());
+      }
+      keep_density_ = !strcmp(key, "density");
+    }
+  }
+  p.cycles = static_cast<int>(cycles_value);
+
+  if (table_file) {
+    if (have_alpha_sw || have_T_sw || have_alpha_sh || have_T_sh || have_ramp || have_dwell)
+      error->all(FLERR, "Fix swell/shrink: table cannot be combined with alpha_sw, T_sw, "
+                        "alpha_sh, T_sh, dwell_wet, dwell_dry or ramp: the table gives "
+                        "the whole cycle");
+    std::string msg = SwellShrink::validate_common(p.cycles, p.start_time);
+    if (!msg.empty()) error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
+    std::vector<double> time, strain;
+    read_table(table_file, time, strain);
+    msg = SwellShrink::validate_table(time, strain, p.cycles);
+    if (!msg.empty())
+      error->all(FLERR, (std::string("Fix swell/shrink: table ") + table_file + ": " + msg).c_str());
+    schedule_ = SwellShrink::SwellSchedule::table(time, strain, p.cycles, p.start_time);
+    return;
+  }
+
+  const char *missing = !have_alpha_sw ? "alpha_sw (allowed: < 0)" :
+                        !have_T_sw ? "T_sw (allowed: > 0)" :
+                        !have_alpha_sh ? "alpha_sh (allowed: > 0)" :
+                        !have_T_sh ? "T_sh (allowed: > 0)" : NULL;
+  if (missing)
+    error->all(FLERR, (std::string("Fix swell/shrink: missing keyword ") + missing +
+                       "; alpha_sw, T_sw, alpha_sh and T_sh are required unless "
+                       "'table FILE' is given").c_str());
+  const std::string msg = SwellShrink::validate_params(p);
+  if (!msg.empty()) error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
+  schedule_ = SwellShrink::SwellSchedule::linear(p);
+}
+
+/* ----------------------------------------------------------------------
+   rank 0 reads the file; every rank parses the same text, so every rank
+   reaches the same verdict and error->all is safe
+------------------------------------------------------------------------- */
+
+void FixSwellShrink::read_table(const char *filename, std::vector<double> &time,
+                                std::vector<double> &strain)
+{
+  std::string text;
+  int length = -1;
+  if (comm->me == 0) {
+    FILE *fp = fopen(filename, "r");
+    if (fp) {
+      char buf[4096];
+      size_t n;
+      while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, n);
+      fclose(fp);
+      length = static_cast<int>(text.size());
+    }
+  }
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  if (length < 0)
+    error->all(FLERR, (std::string("Fix swell/shrink: cannot open table file '") +
+                       filename + "'").c_str());
+  text.resize(length);
+  if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
+  const std::string msg = SwellShrink::parse_strain_table(text, time, strain);
+  if (!msg.empty())
+    error->all(FLERR, (std::string("Fix swell/shrink: table ") + filename + ": " + msg).c_str());
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSwellShrink::setmask()
+{
+  int mask = 0;
+  mask |= PRE_NEIGHBOR;
+  mask |= POST_INTEGRATE;
+  mask |= POST_RUN;
+  return mask;
+}
+
+/* ----------------------------------------------------------------------
+   D_ini lives in a fix property/atom: it migrates with the atoms and is
+   written to restart files. After read_restart the same ID gets its values
+   back when it is re-created here, so D_ini is captured only for a new fix.
+------------------------------------------------------------------------- */
+
+void FixSwellShrink::post_create()
+{
+  const char *fixarg[9];
+  fixarg[0] = dini_id_;
+  fixarg[1] = "all";
+  fixarg[2] = "property/atom";
+  fixarg[3] = dini_id_;
+  fixarg[4] = "scalar";
+  fixarg[5] = "yes";   // restart
+  fixarg[6] = "no";    // no ghost communication: only owners update radii
+  fixarg[7] = "no";
+  fixarg[8] = "0.";    // 0 marks a particle without a captured D_ini
+  fix_dini_ = modify->add_fix_property_atom(9, const_cast<char**>(fixarg), style);
+
+  if (!recent_restart) capture_initial_diameters(false);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::pre_delete(bool unfixflag)
+{
+  if (unfixflag && fix_dini_) modify->delete_fix(dini_id_);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::capture_initial_diameters(bool only_missing)
+{
+  double *dini = fix_dini_->vector_atom;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if ((atom->mask[i] & groupbit) && (!only_missing || dini[i] <= 0.))
+      dini[i] = 2. * atom->radius[i];
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSwellShrink::schedule_time(bigint step) const
+{
+  return clock_time_ + static_cast<double>(step - clock_step_) * clock_dt_;
+}
+
+void FixSwellShrink::rebase_clock(bigint step)
+{
+  clock_time_ = schedule_time(step);
+  clock_step_ = step;
+  clock_dt_ = update->dt;
+}
+
+/* fix dt/reset changes dt at the end of a step: later steps use the new dt. */
+void FixSwellShrink::reset_dt()
+{
+  rebase_clock(update->ntimestep);
+}
+
+/* reset_timestep renumbers steps but does not turn back the schedule clock. */
+void FixSwellShrink::reset_timestep(bigint newstep, bigint oldstep)
+{
+  clock_step_ += newstep - oldstep;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::init()
+{
+  fix_dini_ = static_cast<FixPropertyAtom*>(
+    modify->find_fix_property(dini_id_, "property/atom", "scalar", 0, 0, style));
+  if (!fix_dini_)
+    error->all(FLERR, "Fix swell/shrink: its D_ini property was deleted");
+
+  if (keep_density_ && !atom->density_flag)
+    error->all(FLERR, "Fix swell/shrink: density constant needs per-particle density "
+                      "(atom_style sphere or granular)");
+
+  check_group_overlap();
+
+  // LIGGGHTS' own check (every step, radius-aware since rad_mass_vary_flag
+  // is set) already covers growth plus motion when it runs every step and
+  // contacts end at touch; otherwise the fix checks for itself.
+  own_skin_check_ = neighbor->every > 1 || neighbor->delay > 0 || !neighbor->dist_check ||
+                    neighbor->contactDistanceFactor > 1.;
+  if (neighbor->build_once && comm->me == 0)
+    error->warning(FLERR, "Fix swell/shrink: neigh_modify once yes ignores the rebuilds "
+                          "growth needs; contacts can be missed");
+}
+
+/* Two swell/shrink fixes on one particle would fight over its radius. */
+void FixSwellShrink::check_group_overlap()
+{
+  int overlap = 0;
+  for (int f = 0; f < modify->nfix; f++) {
+    Fix *other = modify->fix[f];
+    if (other == this || strcmp(other->style, style)) continue;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) overlap = 1;
+  }
+  int overlap_all = 0;
+  MPI_Allreduce(&overlap, &overlap_all, 1, MPI_INT, MPI_MAX, world);
+  if (overlap_all)
+    error->all(FLERR, "Fix swell/shrink: a particle is in the groups of two swell/shrink "
+                      "fixes; per-type schedules need disjoint groups (e.g. group by type)");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::setup(int)
+{
+  if (update->dt != clock_dt_) rebase_clock(update->ntimestep);
+  const double t = schedule_time(update->ntimestep);
+
+  // Particles created after the fix but before the schedule moved get their
+  // D_ini now; later ones are left alone (and counted).
+  const double f_now = schedule_.relative_diameter(t);
+  if (f_now == 1.) capture_initial_diameters(true);
+  const double *dini = fix_dini_->vector_atom;
+  bigint missing = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && dini[i] <= 0.) missing++;
+  bigint missing_all = 0;
+  MPI_Allreduce(&missing, &missing_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (missing_all && comm->me == 0) {
+    char msg[256];
+    snprintf(msg, sizeof(msg), "Fix swell/shrink: " BIGINT_FORMAT " particles of the group "
+             "joined after the schedule started; they keep their diameter", missing_all);
+    error->warning(FLERR, msg);
+  }
+
+  applied_relative_diameter_ = f_now;
+  forced_rebuilds_run_ = 0;
+  idle_until_ = -std::numeric_limits<double>::infinity();
+}
+
+/* ----------------------------------------------------------------------
+   before the re-neighbour check and forward communication: ghosts and the
+   neighbour decision of this step see the new radii
+------------------------------------------------------------------------- */
+
+void FixSwellShrink::post_integrate()
+{
+  if (update->dt != clock_dt_) rebase_clock(update->ntimestep - 1);
+  const double t = schedule_time(update->ntimestep);
+  if (t < idle_until_) return;
+
+  const double f = schedule_.relative_diameter(t);
+  const int phase = schedule_.phase(t);
+  if (SwellShrink::phase_is_idle(phase))
+    idle_until_ = (phase == SwellShrink::FINISHED) ? std::numeric_limits<double>::infinity()
+                                                   : t + schedule_.time_to_next_phase_change(t);
+  if (f == applied_relative_diameter_) return;
+
+  apply_diameters(f);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::apply_diameters(double relative_diameter)
+{
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  double *density = atom->density_flag ? atom->density : NULL;
+  double **x = atom->x;
+  const double *dini = fix_dini_->vector_atom;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  // disks in 2D (set diameter/density convention), spheres in 3D
+  const bool disk = domain->dimension == 2;
+  const double half_f = 0.5 * relative_diameter;
+  // A pair's gap closes by at most the sum of each particle's displacement
+  // plus cdf times its radius growth since the build: keep each <= skin/2.
+  const double cdf = neighbor->contactDistanceFactor;
+  const double half_skin = 0.5 * neighbor->skin;
+  const bool check = own_skin_check_ && nlocal <= nmax_build_;
+  int exceeded = 0;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || dini[i] <= 0.) continue;
+    const double r = half_f * dini[i];
+    const double volume = disk ? MY_PI * r * r : 4.0 * MY_PI / 3.0 * r * r * r;
+    radius[i] = r;
+    if (keep_density_) rmass[i] = density[i] * volume;
+    else if (density) density[i] = rmass[i] / volume;
+    if (check) {
+      const double room = half_skin - cdf * std::max(0., r - r_build_[i]);
+      const double dx = x[i][0] - x_build_[i][0];
+      const double dy = x[i][1] - x_build_[i][1];
+      const double dz = x[i][2] - x_build_[i][2];
+      if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
+    }
+  }
+  applied_relative_diameter_ = relative_diameter;
+
+  if (own_skin_check_) {
+    int exceeded_all = 0;
+    MPI_Allreduce(&exceeded, &exceeded_all, 1, MPI_INT, MPI_MAX, world);
+    if (exceeded_all) {
+      next_reneighbor = update->ntimestep;
+      forced_rebuilds_run_++;
+      forced_rebuilds_total_++;
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   positions and radii at each neighbour build (after exchange and sort,
+   so the local indices stay valid until the next build)
+------------------------------------------------------------------------- */
+
+void FixSwellShrink::setup_pre_neighbor()
+{
+  store_build_state();
+}
+
+void FixSwellShrink::pre_neighbor()
+{
+  store_build_state();
+}
+
+void FixSwellShrink::store_build_state()
+{
+  if (!own_skin_check_) return;
+  const int nlocal = atom->nlocal;
+  if (nlocal > nmax_build_) {
+    nmax_build_ = atom->nmax;
+    memory->destroy(x_build_);
+    memory->destroy(r_build_);
+    memory->create(x_build_, nmax_build_, 3, "swell/shrink:x_build");
+    memory->create(r_build_, nmax_build_, "swell/shrink:r_build");
+  }
+  double **x = atom->x;
+  for (int i = 0; i < nlocal; i++) {
+    x_build_[i][0] = x[i][0];
+    x_build_[i][1] = x[i][1];
+    x_build_[i][2] = x[i][2];
+    r_build_[i] = atom->radius[i];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::post_run()
+{
+  if (comm->me == 0) {
+    char msg[256];
+    snprintf(msg, sizeof(msg), "Fix swell/shrink %s: forced " BIGINT_FORMAT
+             " neighbour list rebuilds in this run (" BIGINT_FORMAT " in total): growth "
+             "plus motion reached half the skin\n",
+             id, forced_rebuilds_run_, forced_rebuilds_total_);
+    if (screen) fputs(msg, screen);
+    if (logfile) fputs(msg, logfile);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSwellShrink::mean_relative_diameter()
+{
+  const double *dini = fix_dini_->vector_atom;
+  double local[2] = {0., 0.};
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && dini[i] > 0.) {
+      local[0] += 2. * atom->radius[i] / dini[i];
+      local[1] += 1.;
+    }
+  double global[2];
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
+  return global[1] > 0. ? global[0] / global[1] : 1.;
+}
+
+double FixSwellShrink::compute_vector(int n)
+{
+  const double t = schedule_time(update->ntimestep);
+  switch (n) {
+    case OUT_PHASE: return schedule_.phase(t);
+    case OUT_CYCLE: return schedule_.cycle(t);
+    case OUT_MEAN_SCALE: return mean_relative_diameter();
+    case OUT_TIME_TO_CHANGE: return schedule_.time_to_next_phase_change(t);
+    case OUT_SCHEDULE_TIME: return t;
+    case OUT_FORCED_REBUILDS: return static_cast<double>(forced_rebuilds_total_);
+  }
+  return 0.;
+}
+
+/* ----------------------------------------------------------------------
+   the largest radius the schedule reaches: neighbour cutoff, bins, ghost
+   cutoff and mesh neighbour lists are sized for it at each run's init
+   (callers reduce the per-rank values over all ranks)
+------------------------------------------------------------------------- */
+
+double FixSwellShrink::max_rad(int type)
+{
+  if (!fix_dini_) return 0.;
+  const double half_fmax = 0.5 * schedule_.max_relative_diameter();
+  const double *dini = fix_dini_->vector_atom;
+  double rmax = 0.;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && atom->type[i] == type)
+      rmax = std::max(rmax, half_fmax * dini[i]);
+  return rmax;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwellShrink::write_restart(FILE *fp)
+{
+  double list[5];
+  list[0] = RESTART_VERSION;
+  list[1] = schedule_time(update->ntimestep);
+  list[2] = static_cast<double>(update->ntimestep);
+  list[3] = clock_dt_;
+  list[4] = static_cast<double>(forced_rebuilds_total_);
+  if (comm->me == 0) {
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 5, fp);
+  }
+}
+
+void FixSwellShrink::restart(char *buf)
+{
+  const double *list = reinterpret_cast<double*>(buf);
+  if (static_cast<int>(list[0]) != RESTART_VERSION)
+    error->all(FLERR, "Fix swell/shrink: restart file holds an unknown version of its state");
+  clock_time_ = list[1];
+  clock_step_ = static_cast<bigint>(list[2]);
+  clock_dt_ = list[3];
+  forced_rebuilds_total_ = static_cast<bigint>(list[4]);
+}
