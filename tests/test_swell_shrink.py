@@ -508,11 +508,16 @@ def missed_contacts(run):
 SMALL_SKIN = 2e-6  # 0.2 % of a diameter; the radii grow by 50 um in total
 
 
-@pytest.mark.parametrize("neigh", ["delay 0 every 1 check yes", "delay 0 every 25 check yes"])
-def test_confined_swelling_never_misses_a_contact(run_liggghts, neigh):
+@pytest.mark.parametrize("neigh,nprocs", [("delay 0 every 1 check yes", 1),
+                                          ("delay 0 every 25 check yes", 1),
+                                          ("delay 0 every 25 check yes", 2)])
+def test_confined_swelling_never_misses_a_contact(run_liggghts, neigh, nprocs):
+    """Radii grow 25 times the half skin. Every output step, the contacts the pair
+    style saw equal a brute-force overlap search; the run matches one that
+    rebuilds its lists every step (with 2 ranks, ghosts must see the growth)."""
     nsteps = 1500
     run = run_liggghts(packed_box_script(SMALL_SKIN, neigh, swell_fix(nsteps), nsteps=nsteps),
-                       subdir="small_skin")
+                       subdir="small_skin", nprocs=nprocs)
     missed, seen = missed_contacts(run)
     assert all(not m for m in missed.values()), {s: m for s, m in missed.items() if m}
     # The packing really jams: contacts grow from none to many.
@@ -520,7 +525,8 @@ def test_confined_swelling_never_misses_a_contact(run_liggghts, neigh):
     assert "neighbour list rebuilds in this run" in run.output
     # Reference: the same scene rebuilding its lists every step.
     ref = run_liggghts(packed_box_script(SMALL_SKIN, "delay 0 every 1 check no",
-                                         swell_fix(nsteps), nsteps=nsteps), subdir="reference")
+                                         swell_fix(nsteps), nsteps=nsteps), subdir="reference",
+                       nprocs=nprocs)
     ref_missed, ref_seen = missed_contacts(ref)
     assert all(not m for m in ref_missed.values())
     ref_atoms, atoms = read_dump(ref.workdir / "dump.atoms"), read_dump(run.workdir / "dump.atoms")
