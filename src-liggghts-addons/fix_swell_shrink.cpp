@@ -357,10 +357,10 @@ void FixSwellShrink::setup(int)
   if (update->dt != clock_dt_) rebase_clock(update->ntimestep);
   const double t = schedule_time(update->ntimestep);
 
-  // Particles created after the fix but before the schedule moved get their
+  // Particles created after the fix but before the first swelling get their
   // D_ini now; later ones are left alone (and counted).
   const double f_now = schedule_.relative_diameter(t);
-  if (f_now == 1.) capture_initial_diameters(true);
+  if (t <= schedule_.start_time()) capture_initial_diameters(true);
   const double *dini = fix_dini_->vector_atom;
   bigint missing = 0;
   for (int i = 0; i < atom->nlocal; i++)
