@@ -583,3 +583,36 @@ def test_same_diameters_as_stock_fix_adapt(stock_bin, run_liggghts):
         assert_relative(b[step][:, 2], a[step][:, 2], 1e-11, f"mass at {step}")
         f = eq12_relative_diameter(step * 1e-4, **p)
         assert_relative(2 * b[step][:, 1], f * np.array(dini), EXACT, f"schedule at {step}")
+
+
+# ----------------------------------------------------------------- per-type recipe
+
+def test_two_fixes_on_type_groups_give_per_type_schedules(run_liggghts):
+    weak = dict(PAPER, alpha_sw=-0.03, alpha_sh=0.03)
+    script = (header().replace("create_box 1 box", "create_box 3 box")
+              .replace("peratomtype 1e7", "peratomtype 1e7 1e7 1e7")
+              .replace("peratomtype 0.3", "peratomtype 0.3 0.3 0.3")
+              .replace("peratomtypepair 1 0.5", "peratomtypepair 3 " + " ".join(["0.5"] * 9))
+              + free_particles(POLY) + "set atom 3*4 type 2\nset atom 5*6 type 3\n"
+              "group smectite type 1\ngroup illite type 2\n"
+              "timestep 1e-3\nfix integr all nve/sphere\n"
+              f"fix wet1 smectite swell/shrink {schedule_args(PAPER)}\n"
+              f"fix wet2 illite swell/shrink {schedule_args(weak)}\n"
+              + DUMP.format(every=250, name="dump.swell") + "run 8000\n")
+    frames = read_dump(run_liggghts(script).workdir / "dump.swell")
+    d0 = np.array(POLY)
+    for step, rows in frames.items():
+        t = step * 1e-3
+        f = np.array([eq12_relative_diameter(t, **PAPER)] * 2 +
+                     [eq12_relative_diameter(t, **weak)] * 2 + [1.0, 1.0])
+        assert_relative(2 * rows[:, 1], f * d0, EXACT, f"step {step}")
+    assert 2 * frames[2000][2, 1] == pytest.approx(1.03 * d0[2], rel=EXACT)
+
+
+def test_overlapping_groups_of_two_fixes_are_an_error(run_liggghts):
+    script = (header() + free_particles(POLY) + "group half id 1:3\ntimestep 1e-3\n"
+              f"fix a all swell/shrink {schedule_args(PAPER)}\n"
+              f"fix b half swell/shrink {schedule_args(PAPER)}\nrun 10\n")
+    run = run_liggghts(script, check=False)
+    assert run.returncode != 0
+    assert "in the groups of two swell/shrink fixes" in run.output
