@@ -616,3 +616,22 @@ def test_overlapping_groups_of_two_fixes_are_an_error(run_liggghts):
     run = run_liggghts(script, check=False)
     assert run.returncode != 0
     assert "in the groups of two swell/shrink fixes" in run.output
+
+
+# ----------------------------------------------------------------- example and plot
+
+def test_example_cycle_runs_and_plots(run_liggghts, tmp_path):
+    import subprocess
+    import sys
+    repo = Path(__file__).resolve().parent.parent
+    example = repo / "examples" / "swell_shrink_cycle" / "in.swell_shrink_cycle"
+    run = run_liggghts(example.read_text(), subdir="example")
+    data = np.loadtxt(run.workdir / "scale_factor.txt", comments="#", ndmin=2)
+    params = dict(alpha_sw=-0.1, T_sw=0.05, alpha_sh=0.1, T_sh=0.05, cycles=1, start=0.005)
+    for time, mean, phase in data[:, 1:4]:
+        assert mean == pytest.approx(eq12_relative_diameter(time, **params), rel=EXACT)
+    assert set(data[:, 3].astype(int)) == {0, 1, 3, 5}
+    png = tmp_path / "scale_factor.png"
+    subprocess.run([sys.executable, str(repo / "postprocess" / "plot_scale_factor.py"),
+                    str(run.workdir / "scale_factor.txt"), str(png)], check=True)
+    assert png.stat().st_size > 10000
