@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Prepares a dense specimen end to end: loose packing, then LIGGGHTS compaction.
+
+  /usr/bin/python3 prepare_specimen.py rect2d --width 0.1 --height 0.2 --seed 1 --workdir run
+  /usr/bin/python3 prepare_specimen.py cylinder3d --scale 0.5 --d-mean 3e-3 --workdir run
+
+Every option other than --workdir, --liggghts, --np and --var goes to loose_packing.py.
+--var NAME VALUE (repeatable) overrides a parameter at the top of in.specimen2d/3d.
+Writes into --workdir: loose.data/.vars, specimen.data, specimen.restart,
+log.liggghts and specimen.json (count, porosity, mean diameter, wall time, inputs).
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+SCRIPT = {"rect2d": HERE / "in.specimen2d", "cylinder3d": HERE / "in.specimen3d"}
+
+
+def mpi_environment():
+    env = dict(os.environ)
+    for key, value in (("OMPI_ALLOW_RUN_AS_ROOT", "1"), ("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"),
+                       ("OMPI_MCA_rmaps_base_oversubscribe", "1"),
+                       ("OMPI_MCA_btl_vader_single_copy_mechanism", "none")):
+        env.setdefault(key, value)
+    return env
+
+
+def read_summary(path):
+    """'specimen2d atoms N porosity P mean_diameter D pressure Q' -> dict."""
+    words = path.read_text().split()
+    values = dict(zip(words[1::2], words[2::2]))
+    return {"particles": int(float(values["atoms"])), "porosity": float(values["porosity"]),
+            "mean_diameter": float(values["mean_diameter"]),
+            "final_pair_pressure": float(values["pressure"])}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("geometry", choices=sorted(SCRIPT))
+    p.add_argument("--workdir", default="specimen_run")
+    p.add_argument("--liggghts", default=str(REPO / "build" / "liggghts"))
+    p.add_argument("--np", type=int, default=1, help="MPI processes (results depend on it)")
+    p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    a, packing_args = p.parse_known_args(argv)
+
+    work = Path(a.workdir)
+    work.mkdir(parents=True, exist_ok=True)
+    start = time.time()
+    subprocess.run([sys.executable, str(HERE / "loose_packing.py"), a.geometry,
+                    *packing_args, "--out", str(work / "loose")], check=True)
+    generated = time.time()
+    shutil.copy(SCRIPT[a.geometry], work / SCRIPT[a.geometry].name)
+    cmd = [a.liggghts, "-in", SCRIPT[a.geometry].name, "-var", "loose", "loose",
+           "-var", "out", "specimen"]
+    for name, value in a.var:
+        cmd += ["-var", name, value]
+    if a.np > 1:
+        cmd = [shutil.which("mpirun") or "mpirun", "-np", str(a.np)] + cmd
+    with open(work / "screen.txt", "w") as screen:
+        proc = subprocess.run(cmd, cwd=work, env=mpi_environment(), stdout=screen,
+                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    if proc.returncode != 0:
+        sys.exit(f"prepare_specimen.py: LIGGGHTS exited {proc.returncode}; see {work}/screen.txt")
+    done = time.time()
+    result = read_summary(work / "specimen.summary")
+    result.update({"geometry": a.geometry, "packing_args": packing_args,
+                   "liggghts_vars": dict(a.var), "mpi_processes": a.np,
+                   "wall_time_generate_s": round(generated - start, 2),
+                   "wall_time_liggghts_s": round(done - generated, 2)})
+    (work / "specimen.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
