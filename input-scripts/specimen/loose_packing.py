@@ -21,6 +21,7 @@ The same arguments and seed give a byte-identical file. numpy only.
 import argparse
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -121,7 +122,7 @@ def main(argv=None):
                    help="diameters uniform in d_mean*(1 -/+ spread)")
     p.add_argument("--solid-fraction", type=float, default=None,
                    help="target solid fraction of the final packing "
-                        "(default 0.84 in 2D, 0.64 in 3D: the jammed fractions measured at full size)")
+                        "(default 0.84 in 2D: the jammed fraction measured at full size; 0.62 in 3D)")
     p.add_argument("--initial-fraction", type=float, default=None,
                    help="solid fraction of the loose RSA packing (default 0.40 2D, 0.25 3D)")
     p.add_argument("--seed", type=int, default=1)
@@ -131,7 +132,7 @@ def main(argv=None):
 
     dim = 2 if a.geometry == "rect2d" else 3
     d_mean = a.d_mean or (1e-3 if dim == 2 else 2e-3)
-    phi = a.solid_fraction or (0.84 if dim == 2 else 0.64)
+    phi = a.solid_fraction or (0.84 if dim == 2 else 0.62)
     phi0 = a.initial_fraction or (0.40 if dim == 2 else 0.25)
     if not 0 < a.spread < 1:
         sys.exit(f"loose_packing.py: --spread {a.spread} must be in (0, 1)")
@@ -169,6 +170,7 @@ def main(argv=None):
         size_vars = {"core_radius": radius, "core_length": length}
 
     centres = place(rng, d0, sample, lo, hi, a.max_attempts)
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     write_data(a.out + ".data", centres, d0, box, dim)
     with open(a.out + ".vars", "w") as f:
         f.write(f"# written by loose_packing.py {' '.join(argv or sys.argv[1:])}\n")

@@ -32,6 +32,23 @@ def mpi_environment():
     return env
 
 
+def restore_disk_density(path, density=2600.0):
+    """Stock write_data writes rmass/(4/3 pi r^3) as the density even in 2D
+    (atom_vec_sphere.cpp:1162-1164), so read_data would give disks the wrong mass.
+    Rewrites the density column of the Atoms section to the disks' true density."""
+    lines = path.read_text().splitlines(keepends=True)
+    in_atoms = False
+    for k, line in enumerate(lines):
+        words = line.split()
+        if words and words[0] in ("Atoms", "Velocities"):
+            in_atoms = words[0] == "Atoms"
+            continue
+        if in_atoms and len(words) >= 7:
+            words[3] = f"{density:.1f}"
+            lines[k] = " ".join(words) + "\n"
+    path.write_text("".join(lines))
+
+
 def read_summary(path):
     """'specimen2d atoms N porosity P mean_diameter D pressure Q' -> dict."""
     words = path.read_text().split()
@@ -70,6 +87,8 @@ def main(argv=None):
     if proc.returncode != 0:
         sys.exit(f"prepare_specimen.py: LIGGGHTS exited {proc.returncode}; see {work}/screen.txt")
     done = time.time()
+    if a.geometry == "rect2d":
+        restore_disk_density(work / "specimen.data")
     result = read_summary(work / "specimen.summary")
     result.update({"geometry": a.geometry, "packing_args": packing_args,
                    "liggghts_vars": dict(a.var), "mpi_processes": a.np,

@@ -1,0 +1,112 @@
+"""Specimen preparation (input-scripts/specimen/): seconds-long tiny configurations.
+
+The loose packing must be overlap-free and inside its container; the compacted specimen
+must be dense (porosity of a jammed, mildly polydisperse packing), keep the mean diameter,
+stay inside its box, and be bit-identical for the same seed.
+"""
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SPECIMEN = REPO / "input-scripts" / "specimen"
+sys.path.insert(0, str(REPO / "postprocess"))
+import liggghts_io  # noqa: E402
+
+TINY_2D = ["rect2d", "--width", "0.012", "--height", "0.012"]
+TINY_3D = ["cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3"]
+
+
+def loose(tmp_path, args, seed=1):
+    out = tmp_path / f"loose{seed}"
+    subprocess.run([sys.executable, str(SPECIMEN / "loose_packing.py"), *args,
+                    "--seed", str(seed), "--out", str(out)], check=True, capture_output=True)
+    return out
+
+
+def prepare(tmp_path, liggghts_bin, args, name, seed=1):
+    work = tmp_path / name
+    subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *args,
+                    "--seed", str(seed), "--workdir", str(work), "--liggghts", str(liggghts_bin)],
+                   check=True, capture_output=True, timeout=300)
+    return work, json.loads((work / "specimen.json").read_text())
+
+
+def assert_no_overlap(x, r, tol=0.0):
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    assert (d >= r[:, None] + r[None, :] - tol).all()
+
+
+def test_loose_2d_is_overlap_free_inside_box_and_fills_target(tmp_path):
+    out = loose(tmp_path, TINY_2D + ["--solid-fraction", "0.84", "--initial-fraction", "0.4"])
+    data = liggghts_io.read_data(out.with_suffix(".data"))
+    x, r = data["x"][:, :2], 0.5 * data["diameter"]
+    assert_no_overlap(x, r)
+    assert (x - r[:, None] >= 0).all() and (x + r[:, None] <= 0.012).all()
+    assert (data["x"][:, 2] == 0).all()
+    growth = liggghts_io.read_vars(out.with_suffix(".vars"))["growth_factor"]
+    assert growth == pytest.approx(math.sqrt(0.84 / 0.4), rel=1e-12)
+    final = data["diameter"] * growth
+    assert final.min() >= 0.8e-3 and final.max() <= 1.2e-3
+    # drawn until the final solid area reaches 0.84 of the box, to within half a disk
+    area = np.sum(math.pi / 4 * final ** 2)
+    assert abs(area - 0.84 * 0.012 ** 2) <= 0.5 * math.pi / 4 * (1.2e-3) ** 2
+
+
+def test_loose_3d_is_overlap_free_inside_cylinder(tmp_path):
+    out = loose(tmp_path, TINY_3D)
+    data = liggghts_io.read_data(out.with_suffix(".data"))
+    x, r = data["x"], 0.5 * data["diameter"]
+    assert_no_overlap(x, r)
+    assert (np.hypot(x[:, 0], x[:, 1]) + r <= 0.006 + 1e-15).all()
+    assert (np.abs(x[:, 2]) + r <= 0.012 + 1e-15).all()
+
+
+def test_loose_same_seed_same_file_other_seed_differs(tmp_path):
+    a = loose(tmp_path / "a", TINY_2D, seed=7).with_suffix(".data").read_bytes()
+    b = loose(tmp_path / "b", TINY_2D, seed=7).with_suffix(".data").read_bytes()
+    c = loose(tmp_path / "c", TINY_2D, seed=8).with_suffix(".data").read_bytes()
+    assert a == b and a != c
+
+
+def test_loose_rejects_bad_fractions(tmp_path):
+    proc = subprocess.run([sys.executable, str(SPECIMEN / "loose_packing.py"), *TINY_2D,
+                           "--solid-fraction", "0.3", "--initial-fraction", "0.4",
+                           "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    assert proc.returncode != 0 and "--initial-fraction" in proc.stderr
+
+
+def test_specimen_2d_dense_reproducible(tmp_path, liggghts_bin):
+    work, result = prepare(tmp_path, liggghts_bin, TINY_2D, "first")
+    # a 12 mm box is only 12 disks wide: wall layers make it looser than the full size
+    assert 0.12 < result["porosity"] < 0.24
+    assert result["mean_diameter"] == pytest.approx(1e-3, rel=0.03)
+    data = liggghts_io.read_data(work / "specimen.data")
+    assert len(data["id"]) == result["particles"]
+    x, r = data["x"][:, :2], 0.5 * data["diameter"]
+    assert result["porosity"] == pytest.approx(1 - np.sum(math.pi * r ** 2) / 0.012 ** 2,
+                                               abs=1e-9)
+    # jammed and relaxed: inside the box, overlaps below 1e-3 of a diameter
+    assert (x - r[:, None] > -1e-6).all() and (x + r[:, None] < 0.012 + 1e-6).all()
+    assert_no_overlap(x, r, tol=1e-6)
+    # masses of disks, not spheres, after read_data (density column is kept)
+    assert np.allclose(data["density"], 2600.0)
+    again, _ = prepare(tmp_path, liggghts_bin, TINY_2D, "second")
+    assert (work / "specimen.data").read_bytes() == (again / "specimen.data").read_bytes()
+
+
+def test_specimen_3d_dense_inside_mould(tmp_path, liggghts_bin):
+    work, result = prepare(tmp_path, liggghts_bin, TINY_3D, "core")
+    # 6 spheres across: strong wall effect, far looser than the full-size core
+    assert 0.35 < result["porosity"] < 0.55
+    data = liggghts_io.read_data(work / "specimen.data")
+    x, r = data["x"], 0.5 * data["diameter"]
+    assert (np.hypot(x[:, 0], x[:, 1]) + r < 0.006 + 1e-6).all()
+    assert (np.abs(x[:, 2]) + r < 0.012 + 1e-6).all()
+    assert_no_overlap(x, r, tol=2e-6)
