@@ -150,7 +150,9 @@ def main(argv=None):
 
         def sample(r):
             return rng.uniform(lo + r, hi - r)
-        zhalf = 0.5 * final.max()
+        # a 2D box's z slab cannot change later (change_box refuses z in 2D); mesh walls
+        # need it thicker than their elements (see compression2d/make_platen_stl.py)
+        zhalf = 2.0 * final.max()
         box = [(0.0, width), (0.0, height), (-zhalf, zhalf)]
         size_vars = {"box_width": width, "box_height": height}
     else:

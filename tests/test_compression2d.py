@@ -1,0 +1,116 @@
+"""2D compression scene (input-scripts/compression2d/): platen mechanics with known answers.
+
+One disk of diameter d between the platens: each contact is a spring kn in series, so
+at a platen approach delta the force is kn delta/2 and the stress (force over the
+specimen width d, per unit thickness) is kn strain / 2. The disk sits on a shared edge
+of two platen strips, so a doubly counted edge contact would double the force.
+"""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+CASE = REPO / "input-scripts" / "compression2d"
+sys.path.insert(0, str(REPO / "postprocess"))
+import compression2d  # noqa: E402
+
+KN = 1.0e8
+D = 1.0e-3
+
+
+def disks_data(centres, d=D):
+    """A data file of disks of diameter d; z slab +-2.4 mm as loose_packing.py writes."""
+    rows = "".join(f"{k + 1} 1 {d} 2600 {x} {y} 0\n" for k, (x, y) in enumerate(centres))
+    xs = [c[0] for c in centres]
+    ys = [c[1] for c in centres]
+    return (f"disks\n\n{len(centres)} atoms\n1 atom types\n\n"
+            f"{min(xs) - d} {max(xs) + d} xlo xhi\n{min(ys) - d} {max(ys) + d} ylo yhi\n"
+            f"-2.4e-3 2.4e-3 zlo zhi\n\nAtoms\n\n{rows}")
+
+
+def case_dir(tmp_path, data, half_width=0.003):
+    work = tmp_path / "compression2d"
+    work.mkdir(parents=True)
+    shutil.copy(CASE / "in.compression2d", work)
+    (tmp_path / "common").mkdir()
+    shutil.copy(REPO / "input-scripts" / "common" / "contact_stock.in", tmp_path / "common")
+    (work / "specimen.data").write_text(data)
+    subprocess.run([sys.executable, str(CASE / "make_platen_stl.py"), "--half-width",
+                    str(half_width), "--half-depth", "1.5e-3", "--out", str(work / "platen.stl")],
+                   check=True)
+    return work
+
+
+def run_case(work, liggghts_bin, **variables):
+    import liggghts_harness as harness
+    script = (work / "in.compression2d").read_text()
+    variables.setdefault("platen_half_width", 0.003)
+    return harness.run(script, work, binary=liggghts_bin, variables=variables)
+
+
+def test_single_disk_stress_is_series_springs(tmp_path, liggghts_bin):
+    # strips are 3 mm wide, so x = 0 is the edge shared by two strips
+    work = case_dir(tmp_path, disks_data([(0.0, 0.0)]))
+    run = run_case(work, liggghts_bin, strain_max=0.01, output_every=100, thermo_every=500)
+    curve = compression2d.read_curve(work)
+    loaded = curve["strain"] > 0.002
+    assert loaded.sum() > 5
+    expected = KN * curve["strain"][loaded] / 2 / 1000  # kN/m2
+    assert curve["stress_kPa"][loaded] == pytest.approx(expected, rel=0.01)
+    assert curve["f_top"][loaded] == pytest.approx(curve["f_bottom"][loaded], rel=1e-3)
+    assert run.last_thermo()["Atoms"][-1] == 1
+    peak = compression2d.strength(curve)
+    # rows are interval averages: the last one is centred half an interval before the end
+    assert peak["strain_at_peak"] == pytest.approx(curve["strain"][-1]) and \
+        0.0094 < peak["strain_at_peak"] < 0.01
+    assert peak["ucs_kPa"] == pytest.approx(KN * peak["strain_at_peak"] / 2 / 1000, rel=0.01)
+
+
+def test_row_of_disks_shares_load_and_width(tmp_path, liggghts_bin):
+    # three touching disks side by side: width 3d, three contacts per platen
+    work = case_dir(tmp_path, disks_data([(-D, 0.0), (0.0, 0.0), (D, 0.0)]))
+    run_case(work, liggghts_bin, strain_max=0.01, output_every=100, thermo_every=500)
+    curve = compression2d.read_curve(work)
+    loaded = curve["strain"] > 0.002
+    assert curve["stress_kPa"][loaded] == pytest.approx(KN * curve["strain"][loaded] / 2 / 1000,
+                                                        rel=0.01)
+
+
+def test_resume_from_checkpoint_continues_the_curve(tmp_path, liggghts_bin):
+    work = case_dir(tmp_path, disks_data([(0.0, 0.0)]))
+    # 0.4 % strain of a 1 mm disk at 2 x 0.01 m/s and dt 5e-7 s: 400 steps
+    run_case(work, liggghts_bin, strain_max=0.004, output_every=20, checkpoint_every=200,
+             thermo_every=100)
+    whole = compression2d.read_curve(work)
+    for f in work.glob("stress_strain.*.txt"):
+        f.unlink()
+    shutil.copy(work / "ckpt.a.restart", work / "at200.restart")
+    restarted = run_case(work, liggghts_bin, start="resume", restart_file="at200.restart",
+                         run_tag=1, strain_max=0.004, output_every=20, checkpoint_every=200,
+                         thermo_every=100)
+    assert restarted.last_thermo()["Step"][0] == 200
+    resumed = compression2d.read_curve(work)
+    assert resumed["step"][0] >= 200 and resumed["step"][-1] == whole["step"][-1]
+    tail = np.isin(whole["step"], resumed["step"]) & (whole["step"] > 220)
+    assert resumed["stress_kPa"][np.isin(resumed["step"], whole["step"][tail])] == \
+        pytest.approx(whole["stress_kPa"][tail], rel=1e-6)
+
+
+def test_tiny_specimen_runs_without_losing_disks(tmp_path, liggghts_bin):
+    spec = tmp_path / "spec"
+    subprocess.run([sys.executable, str(REPO / "input-scripts" / "specimen" / "prepare_specimen.py"),
+                    "rect2d", "--width", "0.008", "--height", "0.016", "--workdir", str(spec),
+                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True)
+    work = case_dir(tmp_path, (spec / "specimen.data").read_text(), half_width=0.012)
+    run = run_case(work, liggghts_bin, strain_max=0.002, platen_half_width=0.012,
+                   thermo_every=200)
+    atoms = run.last_thermo()["Atoms"]
+    import liggghts_io
+    assert atoms[0] == atoms[-1] == len(liggghts_io.read_data(spec / "specimen.data")["id"])
+    curve = compression2d.read_curve(work)
+    assert np.all(np.diff(curve["strain"]) > 0) and curve["strain"][-1] == pytest.approx(0.002,
+                                                                                        rel=0.02)
