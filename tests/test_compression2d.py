@@ -112,5 +112,7 @@ def test_tiny_specimen_runs_without_losing_disks(tmp_path, liggghts_bin):
     import liggghts_io
     assert atoms[0] == atoms[-1] == len(liggghts_io.read_data(spec / "specimen.data")["id"])
     curve = compression2d.read_curve(work)
-    assert np.all(np.diff(curve["strain"]) > 0) and curve["strain"][-1] == pytest.approx(0.002,
-                                                                                        rel=0.02)
+    # constant platen speed: evenly spaced interval-averaged strains, ending at strain_max
+    step = np.diff(curve["strain"])
+    assert step == pytest.approx(np.full(len(step), step[0]), rel=1e-4)
+    assert curve["strain"][-1] + step[0] / 2 == pytest.approx(0.002, rel=0.01)
