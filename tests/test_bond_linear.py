@@ -355,3 +355,54 @@ def test_bad_input_is_a_clear_error(run_liggghts, name, edit, words):
     assert msg, run.output[-2000:]
     for w in words:
         assert w in msg, msg
+
+
+# ------------------------------------------------ breaks per fix swell/shrink phase
+
+def swelling_lattice(fix_line, steps):
+    script = sc.lattice_script(thermal=0.0, drift=0.0, steps=steps)
+    script = script.replace("compute bs all bond/stats",
+                            fix_line + "\ncompute bs all bond/stats")
+    script = script.replace("thermo_style custom step c_bs[1] c_bs[2] c_bs[3] c_bs[6]",
+                            "variable phase equal f_sw[1]\n"
+                            "thermo_style custom step v_phase c_bs[1] c_bs[2] c_bs[3] c_bs[4] "
+                            "c_bs[5] c_bs[6]")
+    return script.replace("thermo 50", "thermo 10")
+
+
+def test_breaks_counted_in_the_shrinking_phase(run_liggghts):
+    """A confined bonded packing swells 0.2 % (uniform compression: nothing breaks) and then
+    shrinks 0.4 %: every bond opens a gap and breaks in tension while shrinking."""
+    fix = "fix sw all swell/shrink alpha_sw -0.002 T_sw 1e-5 alpha_sh 0.004 T_sh 1e-5"
+    b = run_liggghts(swelling_lattice(fix, 2000)).last_thermo()
+    swelling = b["phase"] == 1
+    assert swelling.any() and (b["phase"] == 3).any()
+    assert np.all(b["bs[1]"][swelling] == 432)
+    end = {k: b[k][-1] for k in b}
+    assert end["bs[1]"] == 0 and end["bs[2]"] == 432
+    assert end["bs[5]"] == 432 and end["bs[4]"] == 0
+
+
+def test_breaks_counted_in_the_swelling_phase(run_liggghts):
+    """One particle swells 1 %: it pushes its neighbours apart from theirs, whose bonds
+    break while it swells; breaks are booked to the phase in which they happen."""
+    fix = ("group clay id 80\n"
+           "fix sw clay swell/shrink alpha_sw -0.01 T_sw 1e-5 alpha_sh 0.01 T_sh 1e-5")
+    b = run_liggghts(swelling_lattice(fix, 2000)).last_thermo()
+    end = {k: b[k][-1] for k in b}
+    broken = end["bs[2]"] + end["bs[3]"]
+    assert end["bs[4]"] > 0
+    assert end["bs[4]"] + end["bs[5]"] <= broken
+    assert end["bs[1]"] + broken == end["bs[6]"] == 432
+    # nothing breaks before the swelling starts; every break while it swells is booked to it
+    swelling = b["phase"] == 1
+    brk = b["bs[2]"] + b["bs[3]"]
+    assert np.array_equal(b["bs[4]"][swelling], brk[swelling])
+
+
+def test_no_phase_counts_without_swell_fix(run_liggghts):
+    run = run_liggghts(sc.lattice_script(thermal=1.0, steps=100).replace(
+        "c_bs[6]", "c_bs[6] c_bs[4] c_bs[5]"))
+    end = run.last_thermo()
+    assert end["bs[2]"][-1] + end["bs[3]"][-1] > 0
+    assert end["bs[4]"][-1] == 0 and end["bs[5]"][-1] == 0
