@@ -111,11 +111,11 @@ def main():
              "E": "stock cohesion sjkr + rolling_friction epsd2",
              "F": "bond/linear, rolling off, no bonds formed"}
     print(f"{args.n}^3 = {args.n**3} spheres, {args.steps} steps, {args.reps} alternating reps")
-    print(f"{'config':50s} {'median s/step':>14s} {'ratio to A':>10s}")
+    print(f"{'config':50s} {'median s/step':>14s} {'ratio to A: median (min..max)':>30s}")
     for c in configs:
         ratios = [t / a for t, a in zip(times[c], times["A"])]
         print(f"{c} {names[c]:48s} {statistics.median(times[c]):14.3e} "
-              f"{statistics.median(ratios):10.3f}")
+              f"{statistics.median(ratios):10.3f} ({min(ratios):.2f}..{max(ratios):.2f})")
 
 
 if __name__ == "__main__":
