@@ -218,6 +218,32 @@ def test_serial_two_ranks_and_restart_agree(run_liggghts):
     assert_same_state(step_row(first, 150), step_row(second, 150))
 
 
+def test_per_bond_local_output(run_liggghts):
+    """compute pair/gran/local ... history gives per-bond rows a dump local writes: with
+    'pos id force history' the bond state is column 13 and its elastic Fn column 18."""
+    cols = " ".join(f"c_pl[{k}]" for k in range(1, 26))
+    script = sc.lattice_script(thermal=1.0, steps=100).replace(
+        "thermo 50", "thermo 50\ncompute pl all pair/gran/local pos id force history\n"
+        f"dump bonds all local 100 bonds.dump {cols}\n"
+        f"dump_modify bonds format \"{' '.join(['%.15g'] * 25)}\"")
+    run = run_liggghts(script)
+    text = (run.workdir / "bonds.dump").read_text().split("ITEM: ENTRIES")[-1].splitlines()[1:]
+    rows = np.array([[float(v) for v in line.split()] for line in text if line.strip()])
+    state, fn_bond = rows[:, 12], rows[:, 17]
+    end = step_row(run, 100)
+    assert (state == 1).sum() == end["bs[1]"]
+    assert set(np.unique(state)) <= {0.0, 1.0, 2.0, 3.0}
+    # the bond's elastic normal force is the normal part of the pair force
+    xi, xj, f = rows[:, 0:3], rows[:, 3:6], rows[:, 9:12]
+    d = xi - xj
+    box = 6 * 0.9999 * D
+    d[:, :2] -= box * np.round(d[:, :2] / box)
+    d[:, 2] -= 4 * 0.9999 * D * np.round(d[:, 2] / (4 * 0.9999 * D))
+    en = d / np.linalg.norm(d, axis=1)[:, None]
+    intact = state == 1
+    assert np.allclose((f * en).sum(axis=1)[intact], fn_bond[intact], rtol=1e-9, atol=1e-9)
+
+
 def test_long_run_bond_count_serial_vs_two_ranks(run_liggghts):
     """Chaos lets serial and parallel runs drift apart over a long run: the bond count must
     still agree within 2 % of the bonds formed."""

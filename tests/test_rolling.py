@@ -142,6 +142,35 @@ def test_disk_mass_in_2d(run_liggghts):
     assert m == pytest.approx(RHO * np.pi * (D / 2) ** 2, rel=1e-12)
 
 
+def test_disk_mass_from_data_file_in_2d(run_liggghts):
+    data = f"""LIGGGHTS data file
+
+1 atoms
+1 atom types
+
+-0.01 0.01 xlo xhi
+-0.01 0.01 ylo yhi
+{-D} {D} zlo zhi
+
+Atoms
+
+1 1 {D} {RHO} 0.0 0.0 0.0
+"""
+    script = f"""units si
+atom_style sphere
+dimension 2
+boundary f f p
+atom_modify map array sort 0 0.0
+read_data disk.data
+variable m equal mass[1]
+thermo_style custom step v_m
+thermo_modify format float %.15g
+run 0
+"""
+    run = run_liggghts(script, files={"disk.data": data})
+    assert run.last_thermo()["m"][0] == pytest.approx(RHO * np.pi * (D / 2) ** 2, rel=1e-12)
+
+
 def test_disk_spin_up_under_known_torque(run_liggghts):
     """Disk 1 is free to spin (fix setforce keeps it in place); disk 2 spins fast the other
     way and is held. Without friction the only torque on disk 1 is the capped rolling
