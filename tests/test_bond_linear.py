@@ -432,3 +432,31 @@ def test_no_phase_counts_without_swell_fix(run_liggghts):
     end = run.last_thermo()
     assert end["bs[2]"][-1] + end["bs[3]"][-1] > 0
     assert end["bs[4]"][-1] == 0 and end["bs[5]"][-1] == 0
+
+
+# --------------------------------------------------------------- example and plot
+
+def test_example_bonded_mudstone_runs_and_plots(run_liggghts, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+    repo = Path(__file__).resolve().parent.parent
+    example = repo / "examples" / "bonded_mudstone_2d" / "in.bonded_mudstone_2d"
+    run = run_liggghts(example.read_text(), subdir="example")
+    assert "form_bonds: 1353 bonds formed" in run.output
+    d = np.loadtxt(run.workdir / "bond_stats.txt", comments="#", ndmin=2)
+    phase, intact, tension, shear, swell, shrink, formed = d[:, 1:8].T
+    assert np.all(intact + tension + shear == formed)
+    assert np.all(swell + shrink <= tension + shear)
+    assert np.all(np.diff(intact) <= 0)  # no bond re-forms
+    # breaks while swelling do not grow over sampling intervals without swelling, and
+    # likewise for shrinking (an interval may straddle a phase change)
+    def outside(code):
+        return (phase[1:] != code) & (phase[:-1] != code)
+    assert np.all(np.diff(swell)[outside(1)] == 0)
+    assert np.all(np.diff(shrink)[outside(3)] == 0)
+    assert swell[-1] > shrink[-1] > 0
+    png = tmp_path / "bond_stats.png"
+    subprocess.run([sys.executable, str(repo / "postprocess" / "plot_bond_stats.py"),
+                    str(run.workdir / "bond_stats.txt"), str(png)], check=True)
+    assert png.stat().st_size > 10000
