@@ -219,3 +219,66 @@ def test_particle_templates_refuse_2d(run_liggghts):
     run = run_liggghts(script, check=False)
     assert run.returncode != 0
     assert "3d simulations only" in run.error_message().lower()
+
+
+# ------------------------------------------------------------------------- walls
+
+FLOOR_STL = """solid floor
+facet normal 0 0 1
+outer loop
+vertex -0.01 -0.01 0
+vertex 0.01 -0.01 0
+vertex 0.01 0.01 0
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex -0.01 -0.01 0
+vertex 0.01 0.01 0
+vertex -0.01 0.01 0
+endloop
+endfacet
+endsolid floor
+"""
+
+
+@pytest.mark.parametrize("wall", ["primitive", "mesh"])
+def test_wall_rolling_uses_particle_diameter(run_liggghts, wall):
+    """A sphere pressed 1e-7 m into a floor (Fn = 10 N) and spun at OMEGA: the wall contact
+    resists rolling with w = b*D_i, slope kn*w^2/16 and cap (w/2)*Fn. No friction, so the
+    rolling moment is the only torque. Walls never bond."""
+    overlap = 1e-7
+    if wall == "primitive":
+        walls = ("fix floor all wall/gran model hooke/stiffness tangential history "
+                 "cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0\n")
+    else:
+        walls = ("fix plate all mesh/surface file floor.stl type 1\n"
+                 "fix floor all wall/gran model hooke/stiffness tangential history "
+                 "cohesion bond/linear rolling_friction bond/width mesh n_meshes 1 meshes plate\n")
+    script = sc.header(boundary="f f f") + f"""create_atoms 1 single 0 0 {0.5 * D - overlap!r} units box
+set atom * diameter {D} density {RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties(mu=0.0)}{sc.pair_style()}timestep {DT}
+{walls}group a1 id 1
+form_bonds
+fix spin a1 move rotate 0 0 {0.5 * D - overlap!r} 1 0 0 {2 * np.pi / OMEGA!r}
+compute tq all property/atom tqx
+compute tq1 all reduce sum c_tq
+thermo_style custom step c_tq1
+thermo_modify format float %.15g
+thermo 1
+run 1500
+"""
+    run = run_liggghts(script, files={"floor.stl": FLOOR_STL})
+    assert "form_bonds: 0 bonds formed" in run.output
+    b = run.last_thermo()
+    n = b["Step"] - b["Step"][0]
+    moment = -b["tq1"]
+    k_roll = KN * W_ROLL**2 / 16
+    cap = 0.5 * W_ROLL * KN * overlap
+    theta = OMEGA * DT * n
+    elastic = k_roll * theta < 0.98 * cap
+    assert elastic.sum() > 20 and (k_roll * theta > 1.02 * cap).sum() > 20
+    assert np.allclose(moment[elastic], k_roll * theta[elastic], rtol=1e-6, atol=1e-15)
+    assert np.allclose(moment[k_roll * theta > 1.02 * cap], cap, rtol=1e-6)
