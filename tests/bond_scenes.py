@@ -145,13 +145,16 @@ neigh_modify delay 0
             body += (f"variable v{c}r atom {thermal}*sin({p}*x+{q}*y+{r}*z+{seed})\n")
         body += "velocity all set v_vxr v_vyr v_vzr\n"
         body += f"velocity all set {drift} NULL NULL sum yes\n"
-    body += """compute bs all bond/stats
+    half = Lx / 2  # the rank boundary with 'processors * 1 1' on 2 ranks
+    body += f"""compute bs all bond/stats
 compute fa all property/atom fx fy fz
 variable fmag atom sqrt(fx*fx+fy*fy+fz*fz)
 compute fsum all reduce sum v_fmag
 variable xs atom x*x
 compute xsum all reduce sum v_xs
-thermo_style custom step c_bs[1] c_bs[2] c_bs[3] c_bs[6] c_fsum c_xsum ke
+variable past atom (x>{half})*(x<{half}+2e-5)
+compute crossed all reduce sum v_past
+thermo_style custom step c_bs[1] c_bs[2] c_bs[3] c_bs[6] c_fsum c_xsum ke c_crossed
 thermo_modify format float %.15g
 thermo 50
 """

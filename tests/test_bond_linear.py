@@ -207,6 +207,9 @@ def test_serial_two_ranks_and_restart_agree(run_liggghts):
     second = run_liggghts(sc.lattice_script(thermal=1.0, steps=150, read_restart="state.restart"),
                           subdir="restart")
     end_serial = step_row(serial, 300)
+    # the row of 24 atoms 1e-6 m below x = Lx/2 has drifted into the other rank
+    assert step_row(serial, 0)["crossed"] == 0
+    assert step_row(two, 300)["crossed"] >= 24
     assert end_serial["bs[6]"] == 432
     assert 0 < end_serial["bs[2]"] + end_serial["bs[3]"] < 432
     assert (end_serial["bs[1]"] + end_serial["bs[2]"] + end_serial["bs[3]"]
