@@ -33,6 +33,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <vector>
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -75,7 +76,7 @@ namespace ContactModels {
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
       absolute_damping(false), tangential_damping(true),
       fix_events(NULL), fix_phase(NULL),
-      request(&SlakingBond::formation_request(lmp))
+      request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
@@ -146,6 +147,8 @@ namespace ContactModels {
       }
 
       const int ntypes = atom->ntypes;
+      ntypes_1 = ntypes + 1;
+      tensile_reach.assign(ntypes_1*ntypes_1, 0.);
       double max_reach = 0.;  // largest gap an intact bond can open before it breaks
       for (int a = 1; a <= ntypes; a++)
         for (int b = 1; b <= ntypes; b++) {
@@ -157,7 +160,8 @@ namespace ContactModels {
                      "but a bond needs kn > 0", k_n[a][b], a, b);
             error->all(FLERR, msg);
           }
-          max_reach = std::max(max_reach, gap_tolerance + tensile_strength[a][b]*force->nktv2p/k_n[a][b]);
+          tensile_reach[a*ntypes_1 + b] = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
+          max_reach = std::max(max_reach, gap_tolerance + tensile_reach[a*ntypes_1 + b]);
         }
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
@@ -208,13 +212,11 @@ namespace ContactModels {
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, kn, p.tensile_strength);
+      check_reach(sidata, hist);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
       sidata.Fn += fn_reference;
-      double F[3] = { fn_reference*en[0], fn_reference*en[1], fn_reference*en[2] };
-
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // shear break in compression (a tension break needs a gap): Fn stays,
         // the stock spring takes the capped shear from the next increment on
@@ -223,7 +225,8 @@ namespace ContactModels {
         tangential_shear[1] -= sidata.vtr2*dt;
         tangential_shear[2] -= sidata.vtr3*dt;
         record_break(sidata, hist, v.state);
-        apply(sidata, F, i_forces, j_forces);
+        const double no_shear[3] = { 0., 0., 0. };
+        apply(sidata, fn_reference, no_shear, i_forces, j_forces);
         return;
       }
 
@@ -236,10 +239,10 @@ namespace ContactModels {
       }
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
-      const double scale = update_history ? 1. : v.shear_scale;
-      for (int k = 0; k < 3; k++) F[k] -= kt*scale*shear[k];
+      const double scale = update_history ? -kt : -kt*v.shear_scale;
+      const double ft[3] = { scale*shear[0], scale*shear[1], scale*shear[2] };
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-      apply(sidata, F, i_forces, j_forces);
+      apply(sidata, fn_reference, ft, i_forces, j_forces);
     }
 
     // Surfaces apart, within the contact distance: only bonds act here.
@@ -294,7 +297,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, kn, p.tensile_strength);
+      check_reach(scdata, hist);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -315,17 +318,17 @@ namespace ContactModels {
       if (!tangential_damping) gt = 0.;
 
       const double fn = fn_elastic - gn*vn;
-      double F[3];
-      for (int k = 0; k < 3; k++) F[k] = fn*en[k] - kt*scale*shear[k] - gt*vtr[k];
+      double ft[3];
+      for (int k = 0; k < 3; k++) ft[k] = -kt*scale*shear[k] - gt*vtr[k];
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
 
-      // tangential part makes the torques, about the contact point
-      const double ft[3] = { F[0] - fn*en[0], F[1] - fn*en[1], F[2] - fn*en[2] };
+      // the tangential part makes the torques, about the contact point
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
       for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += F[k];
-        j_forces.delta_F[k] -= F[k];
+        const double f = fn*en[k] + ft[k];
+        i_forces.delta_F[k] += f;
+        j_forces.delta_F[k] -= f;
         i_forces.delta_torque[k] -= cri*tor[k];
         j_forces.delta_torque[k] -= crj*tor[k];
       }
@@ -348,6 +351,8 @@ namespace ContactModels {
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
     SlakingBond::FormationRequest *request;  // stable: map elements never move
+    std::vector<double> tensile_reach;  // t_mu/kn per type pair, (ntypes+1)^2
+    int ntypes_1;
 
     SlakingBond::EnvelopeParams params(int itype, int jtype) const
     {
@@ -427,9 +432,9 @@ namespace ContactModels {
     }
 
     // An intact bond must stay within the contact distance until it breaks.
-    void check_reach(const SurfacesCloseData & d, const double *hist, double kn, double t_mu)
+    void check_reach(const SurfacesCloseData & d, const double *hist)
     {
-      const double reach = -hist[SLOT_REF_OVERLAP] + t_mu/kn;
+      const double reach = -hist[SLOT_REF_OVERLAP] + tensile_reach[d.itype*ntypes_1 + d.jtype];
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
@@ -442,16 +447,16 @@ namespace ContactModels {
       error->one(FLERR, msg);
     }
 
-    void apply(SurfacesIntersectData & sidata, const double *F, ForceData & i_forces, ForceData & j_forces)
+    // fn along the normal (no lever arm), ft in the tangent plane (makes the torques)
+    void apply(SurfacesIntersectData & sidata, double fn, const double *ft,
+               ForceData & i_forces, ForceData & j_forces)
     {
       const double * const en = sidata.en;
-      // the normal part has no lever arm; the tangential part makes the torques
-      const double fnorm = F[0]*en[0] + F[1]*en[1] + F[2]*en[2];
-      const double ft[3] = { F[0] - fnorm*en[0], F[1] - fnorm*en[1], F[2] - fnorm*en[2] };
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
       for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += F[k];
-        j_forces.delta_F[k] -= F[k];
+        const double f = fn*en[k] + ft[k];
+        i_forces.delta_F[k] += f;
+        j_forces.delta_F[k] -= f;
         i_forces.delta_torque[k] -= sidata.cri*tor[k];
         j_forces.delta_torque[k] -= sidata.crj*tor[k];
       }
