@@ -9,6 +9,7 @@ alternating A B C D E A B C D E ..., reporting the median ratio of loop times to
 Usage: /usr/bin/python3 bench/bench_bond_law.py [--n 16] [--steps 2000] [--reps 5]
 """
 import argparse
+import json
 import re
 import statistics
 import sys
@@ -89,6 +90,7 @@ def main():
     ap.add_argument("--n", type=int, default=16, help="lattice is n^3 spheres")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--json", default="", help="also write the raw loop times here")
     args = ap.parse_args()
     configs = "ABCDEF"
     times = {c: [] for c in configs}
@@ -116,6 +118,10 @@ def main():
         ratios = [t / a for t, a in zip(times[c], times["A"])]
         print(f"{c} {names[c]:48s} {statistics.median(times[c]):14.3e} "
               f"{statistics.median(ratios):10.3f} ({min(ratios):.2f}..{max(ratios):.2f})")
+    if args.json:
+        Path(args.json).write_text(json.dumps(
+            {"n": args.n, "steps": args.steps, "reps": args.reps, "names": names,
+             "seconds_per_step": times}, indent=1) + "\n")
 
 
 if __name__ == "__main__":
