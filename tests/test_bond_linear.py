@@ -171,6 +171,51 @@ def test_bonded_oscillation_conserves_energy(run_liggghts):
     assert np.max(np.abs(e - e[0])) / e[0] < 1e-4
 
 
+def test_bonded_pair_with_shear_and_rolling_conserves_energy(run_liggghts):
+    """A free bonded pair with relative transverse velocities and a spin: the normal, shear
+    and rolling springs all swing. Kinetic + rotational + spring energies (the springs read
+    from the contact history through compute pair/gran/local) stay constant within 1e-4
+    over 1e5 steps: the bond's forces and torques derive from its stored energy."""
+    k_roll = KN * (0.1 * D) ** 2 / 16
+    script = sc.header() + f"""create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {D} 0 0 units box
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties()}{sc.pair_style()}timestep 1e-9
+group a1 id 1
+group a2 id 2
+compute pl all pair/gran/local history
+form_bonds
+velocity a1 set -1 0.5 0
+velocity a2 set 1 -0.5 0.3
+# spin sphere 1 up (628 rad/s about (0,1,1)) in place for one step, then let go
+fix spin a1 move rotate 0 0 0 0 1 1 0.01
+run 1
+unfix spin
+fix integr all nve/sphere
+compute bs all bond/stats
+compute hs all reduce sum c_pl[3] c_pl[4] c_pl[5] c_pl[11] c_pl[12] c_pl[13]
+variable es equal 0.5*{KT}*(c_hs[1]^2+c_hs[2]^2+c_hs[3]^2)
+variable er equal 0.5*(c_hs[4]^2+c_hs[5]^2+c_hs[6]^2)/{k_roll!r}
+variable delta equal {D}-sqrt((x[2]-x[1])^2+(y[2]-y[1])^2+(z[2]-z[1])^2)
+variable en equal 0.5*{KN}*v_delta^2
+compute rot all erotate/sphere
+variable etot equal ke+c_rot+v_en+v_es+v_er
+thermo_style custom step ke c_rot v_en v_es v_er v_etot c_bs[1]
+thermo_modify format float %.15g
+thermo 997
+run 100000
+"""
+    b = run_liggghts(script).last_thermo()
+    assert np.all(b["bs[1]"] == 1)
+    e = b["etot"]
+    # every spring carries energy at some point
+    assert b["es"].max() > 0.05 * e[0] and b["er"].max() > 1e-3 * e[0]
+    assert b["en"].max() > 0.2 * e[0]
+    assert np.max(np.abs(e - e[0])) / e[0] < 1e-4
+
+
 def test_breaking_bond_releases_no_more_than_it_stored(run_liggghts):
     run = run_liggghts(free_pair_script(20.0, 3000, thermo=1))
     b = run.last_thermo()
