@@ -71,7 +71,7 @@ else()
 endif()
 
 # ------------------------------------------- working copy: patches, then our styles
-file(GLOB PATCHES ${ADDONS_DIR}/patches/*.patch)
+file(GLOB PATCHES CONFIGURE_DEPENDS ${ADDONS_DIR}/patches/*.patch)
 list(SORT PATCHES)
 set(patch_key "${UPSTREAM_SRC}")
 foreach(p ${PATCHES})
