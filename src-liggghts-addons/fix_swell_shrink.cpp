@@ -530,15 +530,16 @@ double FixSwellShrink::compute_vector(int n)
 }
 
 /* ----------------------------------------------------------------------
-   the largest radius the schedule reaches: neighbour cutoff, bins, ghost
-   cutoff and mesh neighbour lists are sized for it at each run's init
-   (callers reduce the per-rank values over all ranks)
+   the largest radius the rest of the schedule reaches: neighbour cutoff,
+   bins, ghost cutoff and mesh neighbour lists are sized for it at each
+   run's init (callers reduce the per-rank values over all ranks)
 ------------------------------------------------------------------------- */
 
 double FixSwellShrink::max_rad(int type)
 {
   if (!fix_dini_) return 0.;
-  const double half_fmax = 0.5 * schedule_.max_relative_diameter();
+  const double t = schedule_time(update->ntimestep);
+  const double half_fmax = 0.5 * schedule_.max_relative_diameter_after(t);
   const double *dini = fix_dini_->vector_atom;
   double rmax = 0.;
   for (int i = 0; i < atom->nlocal; i++)

@@ -170,6 +170,20 @@ class SwellSchedule {
   double max_relative_diameter() const { return extreme_relative_diameter(true); }
   double min_relative_diameter() const { return extreme_relative_diameter(false); }
 
+  /* The largest D/D_ini from time t on (the neighbour cutoff must cover it). */
+  double max_relative_diameter_after(double t) const
+  {
+    double best = relative_diameter(t);
+    for (int c = 0; c < cycles_; c++)
+      for (size_t s = 0; s < segments_.size(); s++) {
+        const double end = start_ + c * period_ + seg_begin_[s] + segments_[s].duration;
+        if (end <= t) continue;
+        best = std::max(best, 1. - (c * cycle_strain_ + seg_strain_begin_[s]
+                                    + segments_[s].strain_change));
+      }
+    return best;
+  }
+
  private:
   SwellSchedule(const std::vector<ScheduleSegment> &segs, int cycles, double start) :
     segments_(segs), start_(start), cycles_(cycles), period_(0.), cycle_strain_(0.)

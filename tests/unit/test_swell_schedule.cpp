@@ -118,6 +118,19 @@ TEST(SwellSchedule, PhaseCycleAndTimeToNextChange)
   EXPECT_FALSE(phase_is_idle(s.phase(4.0)));
 }
 
+TEST(SwellSchedule, LargestDiameterStillToCome)
+{
+  SwellScheduleParams p = paper_2d();
+  p.alpha_sh = 0.05;  // net growth of 0.05 per cycle: cycle 2 peaks at 1.15
+  const SwellSchedule s = SwellSchedule::linear(p);
+  EXPECT_NEAR(s.max_relative_diameter(), 1.15, kExact);
+  EXPECT_NEAR(s.max_relative_diameter_after(0.0), 1.15, kExact);
+  EXPECT_NEAR(s.max_relative_diameter_after(5.0), 1.15, kExact);
+  // In the last shrink the peak is behind: the current value is the largest.
+  EXPECT_NEAR(s.max_relative_diameter_after(7.0), s.relative_diameter(7.0), kExact);
+  EXPECT_NEAR(s.max_relative_diameter_after(20.0), 1.10, kExact);
+}
+
 TEST(SwellSchedule, BackToBackPhasesSkipEmptyDwells)
 {
   const SwellSchedule s = SwellSchedule::linear(paper_2d());
