@@ -6,12 +6,16 @@ The scene: spheres of 0.97 mm on a 1 mm simple-cubic lattice in a rigid box of
 primitive walls, swelling by 10 % in diameter over the run (they jam at a third
 of it and are compressed by 7 % of a diameter at the end). Four variants run on the same binary
 (ours, which also has fix adapt), alternating, and the median loop time of
-each is reported:
+each and the median of the per-round ratios are reported:
 
   none        no size change (the scene's own cost)
   swell       fix swell/shrink, swelling all run
-  adapt       fix adapt 1 atom diameter v_dnew, the same diameters
-  idle        fix swell/shrink whose schedule starts after the run (idle cost)
+  adapt       fix adapt 1 atom diameter v_dnew, the same diameters, same skin:
+              its neighbour cutoff ignores the growth, so it misses contacts
+              once the packing jams (its kinetic energy is ~3000x too high)
+  adapt_wide_skin  the same with the skin widened by the growth, as a stock
+              user must do to see all contacts: the fair comparison
+  idle        fix swell/shrink whose schedule ended before the timed run
 
     /usr/bin/python3 bench/bench_swell_vs_adapt.py --reps 5
 """
@@ -29,7 +33,7 @@ import liggghts_harness as harness  # noqa: E402
 D_INI = 0.00097  # on a 1 mm simple-cubic lattice: the packing jams at D/D_ini = 1.031
 
 
-def scene(n_side, nsteps, grow, spacing):
+def scene(n_side, nsteps, grow, spacing, skin):
     d0 = spacing
     L = n_side * d0
     walls = "\n".join(
@@ -44,7 +48,7 @@ communicate single vel yes
 units si
 region box block 0 {L} 0 {L} 0 {L} units box
 create_box 1 box
-neighbor 0.00002 bin
+neighbor {skin!r} bin
 neigh_modify delay 0
 fix m1 all property/global youngsModulus peratomtype 5e6
 fix m2 all property/global poissonsRatio peratomtype 0.3
@@ -64,16 +68,28 @@ run {nsteps}
 """
 
 
+SKIN = 2e-5
+# Stock fix adapt sizes the neighbour cutoff for the initial radii only: to see
+# the contacts of the grown particles, a careful stock user must widen the skin
+# by the growth of a pair's radii (2 x 0.1 x 0.485 mm) and rebuild lists anyway.
+SKIN_FOR_STOCK = SKIN + 2 * 0.1 * 0.5 * D_INI
+
+
 def variants(nsteps):
+    """name -> (size-change commands, skin)."""
     T = nsteps * 1e-6
+    swell = f"fix sw all swell/shrink alpha_sw -0.1 T_sw {T!r} alpha_sh 0.1 T_sh {T!r} density constant"
+    adapt = (f"variable f equal 1+0.1*step*dt/{T!r}\n"
+             f"variable dnew atom {D_INI}*v_f\n"
+             "fix ad all adapt 1 atom diameter v_dnew")
     return {
-        "none": "",
-        "swell": f"fix sw all swell/shrink alpha_sw -0.1 T_sw {T!r} alpha_sh 0.1 T_sh {T!r} density constant",
-        "adapt": (f"variable f equal 1+0.1*step*dt/{T!r}\n"
-                  f"variable dnew atom {D_INI}*v_f\n"
-                  "fix ad all adapt 1 atom diameter v_dnew"),
-        "idle": (f"fix sw all swell/shrink alpha_sw -0.1 T_sw {T!r} alpha_sh 0.1 T_sh {T!r} "
-                 f"start {2 * T!r}"),
+        "none": ("", SKIN),
+        "swell": (swell, SKIN),
+        "adapt": (adapt, SKIN),
+        "adapt_wide_skin": (adapt, SKIN_FOR_STOCK),
+        # a 20-step schedule that is over (back at D_ini) when the timed run starts
+        "idle": ("fix sw all swell/shrink alpha_sw -0.01 T_sw 1e-5 alpha_sh 0.01 T_sh 1e-5\n"
+                 "run 20", SKIN),
     }
 
 
@@ -112,8 +128,8 @@ def main(argv=None):
             per_step = {name: [] for name in cases}
             builds = {}
             for rep in range(args.reps):
-                for name, grow in cases.items():  # alternating: drifts hit all alike
-                    t, b = run_once(args.binary, scene(args.n_side, args.steps, grow, spacing),
+                for name, (grow, skin) in cases.items():  # alternating: drifts hit all alike
+                    t, b = run_once(args.binary, scene(args.n_side, args.steps, grow, spacing, skin),
                                     Path(tmp) / f"{scene_name}{name}{rep}")
                     per_step[name].append(t)
                     builds[name] = b
@@ -122,13 +138,13 @@ def main(argv=None):
                 v = per_step[name]
                 print(f"| {scene_name} | {name} | {1e6 * med[name]:.2f} | "
                       f"{1e6 * min(v):.2f}-{1e6 * max(v):.2f} | {builds[name]} |")
-            line = (f"- {scene_name}: time per step adapt / swell = "
-                    f"{med['adapt'] / med['swell']:.2f}; idle swell/shrink vs none: "
-                    f"{100 * (med['idle'] / med['none'] - 1):+.1f} %")
-            if scene_name == "free":
-                over_swell, over_adapt = med["swell"] - med["none"], med["adapt"] - med["none"]
-                line += (f"; cost of the size change itself (variant minus none): swell "
-                         f"{1e6 * over_swell:.2f} us, adapt {1e6 * over_adapt:.2f} us per step")
+            # ratios of runs adjacent in time share the machine's load: take their median
+            def ratio(a, b):
+                return statistics.median(x / y for x, y in zip(per_step[a], per_step[b]))
+            line = (f"- {scene_name}: median per-round ratio of time per step: adapt / swell = "
+                    f"{ratio('adapt', 'swell'):.2f}, adapt_wide_skin / swell = "
+                    f"{ratio('adapt_wide_skin', 'swell'):.2f}, idle / none = "
+                    f"{ratio('idle', 'none'):.2f}, swell / none = {ratio('swell', 'none'):.2f}")
             summary.append(line)
     print()
     print("\n".join(summary))
