@@ -192,18 +192,20 @@ def test_schedule_exact_after_timestep_changes(run_liggghts):
     assert run.thermo[-1]["sw[5]"][-1] == pytest.approx(6.5, rel=1e-12)
 
 
-def test_restart_mid_phase_continues_exactly(run_liggghts):
+@pytest.mark.parametrize("ranks_after", [1, 2])
+def test_restart_mid_phase_continues_exactly(run_liggghts, ranks_after):
     body = ("fix integr all nve/sphere\n"
             f"fix sw all swell/shrink {schedule_args(ASYM)}\n" + THERMO + "thermo 100\n")
     first = (header() + free_particles(POLY) + "timestep 1e-4\n" + body +
              "run 1234\nwrite_restart swell.restart\n")
     run1 = run_liggghts(first, subdir="first")
     # The restart is read in a new folder with a different timestep.
-    second = ("atom_modify map array\nnewton off\ncommunicate single vel yes\n"
+    second = (f"processors {ranks_after} 1 1\n"
+              "atom_modify map array\nnewton off\ncommunicate single vel yes\n"
               f"read_restart {run1.workdir / 'swell.restart'}\n"
               + header().split("create_box 1 box")[1] + "timestep 5e-5\n" + body
               + DUMP.format(every=100, name="dump.swell") + "run 8000\n")
-    run2 = run_liggghts(second, subdir="second")
+    run2 = run_liggghts(second, subdir="second", nprocs=ranks_after)
     assert "Resetting per-atom state of Fix swell_dini_sw" in run2.output
     frames = read_dump(run2.workdir / "dump.swell")
     check_frames(frames, POLY, ASYM, lambda s: 0.1234 + (s - 1234) * 5e-5)
@@ -635,3 +637,33 @@ def test_example_cycle_runs_and_plots(run_liggghts, tmp_path):
     subprocess.run([sys.executable, str(repo / "postprocess" / "plot_scale_factor.py"),
                     str(run.workdir / "scale_factor.txt"), str(png)], check=True)
     assert png.stat().st_size > 10000
+
+
+# ----------------------------------------------------------------- clock edge cases
+
+def test_clock_follows_fix_dt_reset_within_a_run(run_liggghts):
+    """Falling particles: fix dt/reset shrinks dt every step as they speed up;
+    the schedule clock stays LIGGGHTS' simulated time and D/D_ini follows it."""
+    p = dict(PAPER, T_sw=0.05, T_sh=0.05)
+    script = (header(boundary="f f p") + free_particles(POLY) +
+              "timestep 1e-3\nfix integr all nve/sphere\n"
+              "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n"
+              "fix dtr all dt/reset 1 NULL 1e-3 1e-4 units box\n"
+              f"fix sw all swell/shrink {schedule_args(p)}\n"
+              "thermo_style custom step dt time f_sw[3] f_sw[5]\n"
+              "thermo_modify format float %.17g\nthermo 20\nrun 2600\n")
+    th = run_liggghts(script).last_thermo()
+    assert th["Dt"].max() / th["Dt"].min() > 10      # dt really changed, many times
+    assert th["Time"][-1] > 0.2                        # the whole schedule was covered
+    for t, mean, clock in zip(th["Time"], th["sw[3]"], th["sw[5]"]):
+        assert clock == pytest.approx(t, rel=1e-12, abs=1e-15)
+        assert mean == pytest.approx(eq12_relative_diameter(t, **p), rel=EXACT)
+
+
+def test_reset_timestep_does_not_turn_the_clock_back(run_liggghts):
+    script = (header() + free_particles(POLY) + "timestep 1e-3\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(PAPER)}\n" + THERMO + "thermo 100\n"
+              "run 1300\nreset_timestep 0\n"
+              + DUMP.format(every=100, name="dump.swell") + "run 3000\n")
+    run = run_liggghts(script)
+    check_frames(read_dump(run.workdir / "dump.swell"), POLY, PAPER, lambda s: 1.3 + s * 1e-3)
