@@ -667,3 +667,59 @@ def test_reset_timestep_does_not_turn_the_clock_back(run_liggghts):
               + DUMP.format(every=100, name="dump.swell") + "run 3000\n")
     run = run_liggghts(script)
     check_frames(read_dump(run.workdir / "dump.swell"), POLY, PAPER, lambda s: 1.3 + s * 1e-3)
+
+
+# ----------------------------------------------------------------- ghosts
+
+def periodic_packing_script(grow, n_side=6, nsteps=1500):
+    """A periodic dense packing on 2 ranks (split in x): many contacts pair an
+    owned particle with a ghost, whose radius the other rank updates."""
+    d0 = 0.001
+    L = n_side * d0
+    rng = np.random.default_rng(5)
+    atoms, sets = [], []
+    k = 0
+    for ix in range(n_side):
+        for iy in range(n_side):
+            for iz in range(n_side):
+                k += 1
+                p = [(c + 0.5) * d0 + 0.00001 * (rng.random() - 0.5) for c in (ix, iy, iz)]
+                atoms.append(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r} units box")
+                sets.append(f"set atom {k} diameter {packed_dini(k)!r} density 2600")
+    return (header(boundary="p p p", before_box="processors 2 1 1", skin=2e-5)
+            .replace(f"block {-0.01} {0.01} {-0.01} {0.01} {-0.01} {0.01}",
+                     f"block 0 {L} 0 {L} 0 {L}")
+            + "\n".join(atoms) + "\n" + "\n".join(sets) + "\n"
+            + "timestep 1e-6\nfix integr all nve/sphere\n" + grow + "\n"
+            + "variable px equal vcm(all,x)*mass(all)\n"
+              "variable py equal vcm(all,y)*mass(all)\n"
+              "variable pz equal vcm(all,z)*mass(all)\n"
+              "variable pscale equal sqrt(2*mass(all)*ke)\n"
+              "thermo_style custom step ke v_px v_py v_pz v_pscale\n"
+              "thermo_modify format float %.17g\nthermo 250\n" + f"run {nsteps}\n")
+
+
+def momentum_drift(run):
+    """|total momentum| over the momentum scale sqrt(2 M KE), once moving."""
+    th = run.last_thermo()
+    p = np.sqrt(th["px"] ** 2 + th["py"] ** 2 + th["pz"] ** 2)
+    moving = th["pscale"] > 0
+    assert moving.sum() >= 5
+    return np.max(p[moving] / th["pscale"][moving])
+
+
+def test_ghosts_see_the_new_radius_in_the_same_step(run_liggghts):
+    """With newton off each rank computes a cross-rank pair force from its own
+    particle and the ghost. If a ghost's radius lagged a step, the two ranks
+    would disagree and total momentum (zero at rest) would drift."""
+    run = run_liggghts(periodic_packing_script(swell_fix(1500)), nprocs=2)
+    assert "2 by 1 by 1 MPI processor grid" in run.output
+    assert momentum_drift(run) < 1e-9
+
+
+@pytest.mark.stock
+def test_stock_adapt_breaks_momentum_on_two_ranks(stock_bin, run_liggghts):
+    """Negative control for the test above: stock fix adapt updates radii after
+    the communication (and sizes no cutoff for the growth)."""
+    run = run_liggghts(periodic_packing_script(stock_adapt(1500)), nprocs=2, binary=stock_bin)
+    assert momentum_drift(run) > 1e-5
