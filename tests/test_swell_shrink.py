@@ -399,7 +399,16 @@ def packed_dini(k):
 PACKED_DINI_VARIABLE = "0.001*(0.95+0.04*(id*0.6180339887-floor(id*0.6180339887)))"
 
 
-def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50):
+def floor_stl(L):
+    """An ASCII STL square slightly larger than the box floor, at z = 0."""
+    a, b = -0.1 * L, 1.1 * L
+    tri = lambda p, q, r: ("facet normal 0 0 1\nouter loop\n" + "".join(
+        f"vertex {x!r} {y!r} 0\n" for x, y in (p, q, r)) + "endloop\nendfacet\n")
+    return "solid floor\n" + tri((a, a), (b, a), (b, b)) + tri((a, a), (b, b), (a, b)) + \
+           "endsolid floor\n"
+
+
+def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50, mesh_floor=False):
     """A dense simple-cubic packing (spacing 1 mm, D_ini 0.95-0.99 mm) in a rigid
     box of primitive walls; `grow` makes the particles swell and jam."""
     d0 = 0.001
@@ -416,7 +425,10 @@ def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50):
                 sets.append(f"set atom {k} diameter {packed_dini(k)!r} density 2600")
     walls = "\n".join(
         f"fix w{a}{i} all wall/gran model hertz tangential history primitive type 1 {a}plane {pos}"
-        for a in "xyz" for i, pos in enumerate((0, L)))
+        for a in "xyz" for i, pos in enumerate((0, L)) if not (mesh_floor and a == "z" and i == 0))
+    if mesh_floor:
+        walls += ("\nfix floor all mesh/surface file floor.stl type 1"
+                  "\nfix wfloor all wall/gran model hertz tangential history mesh n_meshes 1 meshes floor")
     return f"""
 atom_style sphere
 atom_modify map array
@@ -723,3 +735,23 @@ def test_stock_adapt_breaks_momentum_on_two_ranks(stock_bin, run_liggghts):
     the communication (and sizes no cutoff for the growth)."""
     run = run_liggghts(periodic_packing_script(stock_adapt(1500)), nprocs=2, binary=stock_bin)
     assert momentum_drift(run) > 1e-5
+
+
+@pytest.mark.parametrize("neigh", ["delay 0 every 1 check yes", "delay 0 every 25 check yes"])
+def test_confined_swelling_on_a_mesh_floor_matches_rebuilding_every_step(run_liggghts, neigh):
+    """The floor is a mesh wall, whose neighbour list is binned for the largest
+    radius at init: with growth it must still see every particle touching it."""
+    nsteps = 1500
+    L = 5 * 0.001
+    files = {"floor.stl": floor_stl(L)}
+    runs = {}
+    for name, settings in (("small_skin", neigh), ("reference", "delay 0 every 1 check no")):
+        runs[name] = run_liggghts(packed_box_script(SMALL_SKIN, settings, swell_fix(nsteps),
+                                                    nsteps=nsteps, mesh_floor=True),
+                                  subdir=name, files=files)
+    a = read_dump(runs["small_skin"].workdir / "dump.atoms")
+    b = read_dump(runs["reference"].workdir / "dump.atoms")
+    bottom = a[nsteps][:, 4] - a[nsteps][:, 1] < 0  # particles pressed into the floor
+    assert bottom.sum() >= 20
+    for step in b:
+        assert np.max(np.abs(a[step][:, 2:5] - b[step][:, 2:5])) < 1e-12, step
