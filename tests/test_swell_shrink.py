@@ -755,3 +755,29 @@ def test_confined_swelling_on_a_mesh_floor_matches_rebuilding_every_step(run_lig
     assert bottom.sum() >= 20
     for step in b:
         assert np.max(np.abs(a[step][:, 2:5] - b[step][:, 2:5])) < 1e-12, step
+
+
+def test_particles_created_after_the_fix_but_before_the_start_swell(run_liggghts):
+    params = dict(ASYM, start=0.05)
+    script = (header() + "timestep 1e-4\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(params)}\n"
+              + free_particles(POLY)
+              + DUMP.format(every=100, name="dump.swell") + "run 4000\n")
+    run = run_liggghts(script)
+    check_frames(read_dump(run.workdir / "dump.swell"), POLY, params, lambda s: s * 1e-4)
+    assert "joined after the schedule started" not in run.output
+
+
+def test_particles_created_mid_schedule_keep_their_size_with_a_warning(run_liggghts):
+    script = (header() + free_particles(POLY[:3]) + "timestep 1e-4\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(ASYM)}\nrun 500\n"
+              "create_atoms 1 single 0.008 0.008 0 units box\n"
+              "set atom 4 diameter 0.001 density 2600\n"
+              + DUMP.format(every=100, name="dump.swell") + "run 1000\n")
+    run = run_liggghts(script)
+    assert "1 particles of the group joined after the schedule started" in run.output
+    frames = read_dump(run.workdir / "dump.swell")
+    for step, rows in frames.items():
+        f = eq12_relative_diameter(step * 1e-4, **ASYM)
+        assert_relative(2 * rows[:3, 1], f * np.array(POLY[:3]), EXACT, f"step {step}")
+        assert 2 * rows[3, 1] == 0.001
