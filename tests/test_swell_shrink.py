@@ -497,25 +497,26 @@ def read_contacts(path):
     return frames
 
 
-def overlapping_pairs(rows):
-    """Brute force over all pairs: which spheres overlap (r < ri + rj)."""
+def overlapping_pairs(rows, cdf=1.0):
+    """Brute force over all pairs: which are within contact distance, r < cdf*(ri + rj)."""
     ids, rad, x = rows[:, 0].astype(int), rows[:, 1], rows[:, 2:5]
     pairs = set()
     for a in range(len(ids)):
         d = x[a + 1:] - x[a]
         rsq = np.sum(d * d, axis=1)
-        hit = rsq < (rad[a] + rad[a + 1:]) ** 2
+        radsum_sq = (rad[a] + rad[a + 1:]) ** 2
+        hit = (rsq < radsum_sq) if cdf == 1.0 else ~(rsq > radsum_sq * cdf * cdf)
         for b in np.nonzero(hit)[0] + a + 1:
             pairs.add((min(ids[a], ids[b]), max(ids[a], ids[b])))
     return pairs
 
 
-def missed_contacts(run):
-    """Per output step: overlapping pairs that the pair style did not see."""
+def missed_contacts(run, cdf=1.0):
+    """Per output step: pairs within contact distance that the pair style did not see."""
     atoms = read_dump(run.workdir / "dump.atoms")
     seen = read_contacts(run.workdir / "dump.contacts")
     assert set(atoms) == set(seen)
-    missed = {s: overlapping_pairs(atoms[s]) - seen[s] for s in atoms}
+    missed = {s: overlapping_pairs(atoms[s], cdf) - seen[s] for s in atoms}
     return missed, seen
 
 
@@ -781,3 +782,26 @@ def test_particles_created_mid_schedule_keep_their_size_with_a_warning(run_liggg
         f = eq12_relative_diameter(step * 1e-4, **ASYM)
         assert_relative(2 * rows[:3, 1], f * np.array(POLY[:3]), EXACT, f"step {step}")
         assert 2 * rows[3, 1] == 0.001
+
+
+def forced_rebuilds(run):
+    import re
+    return int(re.findall(r"forced (\d+) neighbour list rebuilds in this run", run.output)[-1])
+
+
+def test_contact_distance_factor_makes_the_fix_check_the_skin_itself(run_liggghts):
+    """Bonds act at a gap, up to cdf*(ri + rj): growth closes that distance cdf
+    times faster than LIGGGHTS' own radius-aware check assumes, so with cdf > 1
+    the fix forces rebuilds itself (with cdf = 1 LIGGGHTS' check suffices).
+    pair/gran/local lists only pairs with a force, so near pairs at a gap need a
+    gap-force model to be observed; here the forcing itself is checked."""
+    nsteps = 1500
+    counts = {}
+    for cdf in (1.0, 1.08):
+        neigh = f"delay 0 every 1 check yes contact_distance_factor {cdf}"
+        run = run_liggghts(packed_box_script(SMALL_SKIN, neigh, swell_fix(nsteps), nsteps=nsteps),
+                           subdir=f"cdf{cdf}")
+        counts[cdf] = forced_rebuilds(run)
+    assert counts[1.0] == 0
+    # radii grow 48 um at most; cdf*growth uses up the 1 um half skin ~50 times
+    assert counts[1.08] >= 40
