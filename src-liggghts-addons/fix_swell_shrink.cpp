@@ -24,7 +24,6 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_property_atom.h"
-#include "group.h"
 #include "math_const.h"
 #include "memory.h"
 #include "modify.h"
@@ -491,8 +490,8 @@ void FixSwellShrink::post_run()
   if (comm->me == 0) {
     char msg[256];
     snprintf(msg, sizeof(msg), "Fix swell/shrink %s: forced " BIGINT_FORMAT
-             " neighbour list rebuilds in this run (" BIGINT_FORMAT " in total): growth "
-             "plus motion reached half the skin\n",
+             " neighbour list rebuilds in this run (" BIGINT_FORMAT " in total) where growth "
+             "plus motion since the last build reached half the skin\n",
              id, forced_rebuilds_run_, forced_rebuilds_total_);
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
