@@ -255,13 +255,17 @@ def test_mass_and_inertia_follow_the_documented_choice(run_liggghts, dim, keep):
         else:
             assert_relative(density, rho, EXACT, f"density at {step}")
             assert_relative(m, rho * vol, 1e-12, f"mass at {step}")
-    if dim == 3:
-        # No torque: omega is unchanged, so E_rot = 0.5*(0.4 m r^2) w^2 tracks m r^2.
-        th = run.last_thermo()
-        for k, step in enumerate(th["Step"].astype(int)):
-            rows = frames[step]
-            expected = np.sum(0.5 * 0.4 * rows[:, 2] * rows[:, 1] ** 2 * 40.0 ** 2)
-            assert th["erot"][k] == pytest.approx(expected, rel=1e-12)
+    # No torque: omega is unchanged, so E_rot = 0.5*(k m r^2) w^2 follows the inertia,
+    # k = 0.4 for spheres and 0.5 for disks (compute erotate/sphere patched, 0004, to
+    # match fix nve/sphere).
+    k_inertia = 0.5 if dim == 2 else 0.4
+    th = run.last_thermo()
+    for k, step in enumerate(th["Step"].astype(int)):
+        f = eq12_relative_diameter(step * 1e-3, **params)
+        r = f * d0 / 2
+        m = m0 if keep == "mass" else rho * np.array([area_or_volume(ri) for ri in r])
+        expected = np.sum(0.5 * k_inertia * m * r ** 2 * 40.0 ** 2)
+        assert th["erot"][k] == pytest.approx(expected, rel=1e-12), step
 
 
 # ----------------------------------------------------------------- MPI migration
