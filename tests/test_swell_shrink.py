@@ -75,7 +75,7 @@ def free_particles(diameters, dim=3, spacing=0.0025, density=2600.0):
     """Particles far apart on a line (no contacts), each with its own diameter."""
     lines = []
     n = len(diameters)
-    for i, d in enumerate(diameters):
+    for i in range(n):
         x = (i - (n - 1) / 2) * spacing
         lines.append(f"create_atoms 1 single {x} 0 0 units box")
     for i, d in enumerate(diameters):
