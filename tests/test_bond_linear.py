@@ -207,6 +207,9 @@ def test_serial_two_ranks_and_restart_agree(run_liggghts):
     second = run_liggghts(sc.lattice_script(thermal=1.0, steps=150, read_restart="state.restart"),
                           subdir="restart")
     end_serial = step_row(serial, 300)
+    # the row of 24 atoms 1e-6 m below x = Lx/2 has drifted into the other rank
+    assert step_row(serial, 0)["crossed"] == 0
+    assert step_row(two, 300)["crossed"] >= 24
     assert end_serial["bs[6]"] == 432
     assert 0 < end_serial["bs[2]"] + end_serial["bs[3]"] < 432
     assert (end_serial["bs[1]"] + end_serial["bs[2]"] + end_serial["bs[3]"]
@@ -216,6 +219,32 @@ def test_serial_two_ranks_and_restart_agree(run_liggghts):
     for step in (200, 300):
         assert_same_state(step_row(serial, step), step_row(second, step))
     assert_same_state(step_row(first, 150), step_row(second, 150))
+
+
+def test_per_bond_local_output(run_liggghts):
+    """compute pair/gran/local ... history gives per-bond rows a dump local writes: with
+    'pos id force history' the bond state is column 13 and its elastic Fn column 18."""
+    cols = " ".join(f"c_pl[{k}]" for k in range(1, 26))
+    script = sc.lattice_script(thermal=1.0, steps=100).replace(
+        "thermo 50", "thermo 50\ncompute pl all pair/gran/local pos id force history\n"
+        f"dump bonds all local 100 bonds.dump {cols}\n"
+        f"dump_modify bonds format \"{' '.join(['%.15g'] * 25)}\"")
+    run = run_liggghts(script)
+    text = (run.workdir / "bonds.dump").read_text().split("ITEM: ENTRIES")[-1].splitlines()[1:]
+    rows = np.array([[float(v) for v in line.split()] for line in text if line.strip()])
+    state, fn_bond = rows[:, 12], rows[:, 17]
+    end = step_row(run, 100)
+    assert (state == 1).sum() == end["bs[1]"]
+    assert set(np.unique(state)) <= {0.0, 1.0, 2.0, 3.0}
+    # the bond's elastic normal force is the normal part of the pair force
+    xi, xj, f = rows[:, 0:3], rows[:, 3:6], rows[:, 9:12]
+    d = xi - xj
+    box = 6 * 0.9999 * D
+    d[:, :2] -= box * np.round(d[:, :2] / box)
+    d[:, 2] -= 4 * 0.9999 * D * np.round(d[:, 2] / (4 * 0.9999 * D))
+    en = d / np.linalg.norm(d, axis=1)[:, None]
+    intact = state == 1
+    assert np.allclose((f * en).sum(axis=1)[intact], fn_bond[intact], rtol=1e-9, atol=1e-9)
 
 
 def test_long_run_bond_count_serial_vs_two_ranks(run_liggghts):
@@ -232,24 +261,28 @@ def test_long_run_bond_count_serial_vs_two_ranks(run_liggghts):
 
 # ------------------------------------------------------------- unbonded == stock model
 
-def settling_script(cohesion, rolling="off", cdf=1.01, steps=3000):
-    """27 spheres dropped in a loose lattice onto a primitive wall; nothing is bonded."""
-    return sc.header(boundary="p p f") + f"""lattice sc {1.3 * D}
-region lat block 2 5 2 5 2 5
+def settling_script(cohesion, rolling="off", cdf=1.01, steps=2000):
+    """27 spheres in a lattice that overlaps by 5e-7 m (50 N) each other and a primitive
+    floor, with random velocities: they push apart, slide and spin. Nothing is bonded."""
+    a = 0.9995 * D
+    return sc.header(boundary="p p f") + f"""lattice sc {a} origin 0.5 0.5 {(0.5 * D - 5e-7) / a}
+region lat block 0 {3 * a} 0 {3 * a} 0 {3 * a} units box
 create_atoms 1 region lat
 set atom * diameter {D} density {sc.RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0 contact_distance_factor {cdf}
-{sc.properties(gamman=2e3, gammat=1e3)}{sc.pair_style(cohesion, rolling)}timestep 1e-7
+{sc.properties(gamman=2e3, gammat=1e3)}{sc.pair_style(cohesion, rolling)}timestep 1e-8
 fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
 fix floor all wall/gran model hooke/stiffness tangential history cohesion {cohesion} primitive type 1 zplane 0.0
 fix integr all nve/sphere
-variable vs atom 0.05*sin(7919*x+104729*y)
-velocity all set v_vs v_vs 0.0
+variable vx atom 0.05*sin(7919*x+104729*y+1299709*z)
+variable vy atom 0.05*sin(15485863*x+32452843*y+49979687*z)
+velocity all set v_vx v_vy 0.0
+compute er all erotate/sphere
 compute zs all reduce sum z
 variable vz atom vz*vz
 compute vzs all reduce sum v_vz
-thermo_style custom step ke c_zs c_vzs
+thermo_style custom step ke c_er c_zs c_vzs
 thermo_modify format float %.15g
 thermo 100
 run {steps}
@@ -263,23 +296,40 @@ def test_unbonded_contact_is_stock_tangential_history(run_liggghts, stock_bin):
     ours_off = run_liggghts(settling_script("off"), subdir="off")
     stock = run_liggghts(settling_script("off"), subdir="stock", binary=stock_bin)
     a, b, c = ours.last_thermo(), ours_off.last_thermo(), stock.last_thermo()
-    assert a["KinEng"].max() > 0 and (b["zs"][-1] < b["zs"][0])
+    # the scene exercises the contact law: friction spins the spheres up
+    assert a["er"][-1] > 1e-3 * a["KinEng"].max() > 0
     # same binary: bit for bit
-    for col in ("KinEng", "zs", "vzs"):
+    for col in ("KinEng", "er", "zs", "vzs"):
         assert np.array_equal(a[col], b[col]), col
     # stock binary (other compiler flags): same physics to rounding
-    for col in ("KinEng", "zs", "vzs"):
+    for col in ("KinEng", "er", "zs", "vzs"):
         assert np.allclose(a[col], c[col], rtol=1e-6, atol=1e-12), col
 
 
 def test_walls_with_bond_model_are_unbonded(run_liggghts):
-    """fix wall/gran accepts the bond cohesion model; walls never bond."""
-    script = settling_script("bond/linear", steps=1000).replace(
-        "thermo 100", "compute bs all bond/stats\nthermo 100\nform_bonds")
+    """fix wall/gran accepts the bond models; walls never bond: a sphere pressed 5e-7 m into
+    the floor is pushed off with all the stored energy 0.5*kn*delta^2 and flies away."""
+    overlap = 5e-7
+    script = sc.header(boundary="p p f") + f"""create_atoms 1 single 0 0 {0.5 * D - overlap} units box
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties()}{sc.pair_style()}timestep 1e-9
+fix floor all wall/gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
+fix integr all nve/sphere
+form_bonds
+compute bs all bond/stats
+variable zz equal z[1]
+thermo_style custom step ke v_zz c_bs[1]
+thermo_modify format float %.15g
+thermo 100
+run 3000
+"""
     run = run_liggghts(script)
-    ref = run_liggghts(settling_script("bond/linear", steps=1000), subdir="ref")
     assert "form_bonds: 0 bonds formed" in run.output
-    assert np.array_equal(run.thermo[-1]["KinEng"], ref.thermo[-1]["KinEng"])
+    b = run.last_thermo()
+    assert b["zz"][-1] > 0.5 * D + 1e-6
+    assert abs(b["KinEng"][-1] - 0.5 * KN * overlap**2) <= 1e-4 * 0.5 * KN * overlap**2
 
 
 # ---------------------------------------------------------------------- bad input
@@ -334,3 +384,82 @@ def test_bad_input_is_a_clear_error(run_liggghts, name, edit, words):
     assert msg, run.output[-2000:]
     for w in words:
         assert w in msg, msg
+
+
+# ------------------------------------------------ breaks per fix swell/shrink phase
+
+def swelling_lattice(fix_line, steps):
+    script = sc.lattice_script(thermal=0.0, drift=0.0, steps=steps)
+    script = script.replace("compute bs all bond/stats",
+                            fix_line + "\ncompute bs all bond/stats")
+    script = script.replace("thermo_style custom step c_bs[1] c_bs[2] c_bs[3] c_bs[6]",
+                            "variable phase equal f_sw[1]\n"
+                            "thermo_style custom step v_phase c_bs[1] c_bs[2] c_bs[3] c_bs[4] "
+                            "c_bs[5] c_bs[6]")
+    return script.replace("thermo 50", "thermo 10")
+
+
+def test_breaks_counted_in_the_shrinking_phase(run_liggghts):
+    """A confined bonded packing swells 0.2 % (uniform compression: nothing breaks) and then
+    shrinks 0.4 %: every bond opens a gap and breaks in tension while shrinking."""
+    fix = "fix sw all swell/shrink alpha_sw -0.002 T_sw 1e-5 alpha_sh 0.004 T_sh 1e-5"
+    b = run_liggghts(swelling_lattice(fix, 2000)).last_thermo()
+    swelling = b["phase"] == 1
+    assert swelling.any() and (b["phase"] == 3).any()
+    assert np.all(b["bs[1]"][swelling] == 432)
+    end = {k: b[k][-1] for k in b}
+    assert end["bs[1]"] == 0 and end["bs[2]"] == 432
+    assert end["bs[5]"] == 432 and end["bs[4]"] == 0
+
+
+def test_breaks_counted_in_the_swelling_phase(run_liggghts):
+    """One particle swells 1 %: it pushes its neighbours apart from theirs, whose bonds
+    break while it swells; breaks are booked to the phase in which they happen."""
+    fix = ("group clay id 80\n"
+           "fix sw clay swell/shrink alpha_sw -0.01 T_sw 1e-5 alpha_sh 0.01 T_sh 1e-5")
+    b = run_liggghts(swelling_lattice(fix, 2000)).last_thermo()
+    end = {k: b[k][-1] for k in b}
+    broken = end["bs[2]"] + end["bs[3]"]
+    assert end["bs[4]"] > 0
+    assert end["bs[4]"] + end["bs[5]"] <= broken
+    assert end["bs[1]"] + broken == end["bs[6]"] == 432
+    # nothing breaks before the swelling starts; every break while it swells is booked to it
+    swelling = b["phase"] == 1
+    brk = b["bs[2]"] + b["bs[3]"]
+    assert np.array_equal(b["bs[4]"][swelling], brk[swelling])
+
+
+def test_no_phase_counts_without_swell_fix(run_liggghts):
+    run = run_liggghts(sc.lattice_script(thermal=1.0, steps=100).replace(
+        "c_bs[6]", "c_bs[6] c_bs[4] c_bs[5]"))
+    end = run.last_thermo()
+    assert end["bs[2]"][-1] + end["bs[3]"][-1] > 0
+    assert end["bs[4]"][-1] == 0 and end["bs[5]"][-1] == 0
+
+
+# --------------------------------------------------------------- example and plot
+
+def test_example_bonded_mudstone_runs_and_plots(run_liggghts, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+    repo = Path(__file__).resolve().parent.parent
+    example = repo / "examples" / "bonded_mudstone_2d" / "in.bonded_mudstone_2d"
+    run = run_liggghts(example.read_text(), subdir="example")
+    assert "form_bonds: 1353 bonds formed" in run.output
+    d = np.loadtxt(run.workdir / "bond_stats.txt", comments="#", ndmin=2)
+    phase, intact, tension, shear, swell, shrink, formed = d[:, 1:8].T
+    assert np.all(intact + tension + shear == formed)
+    assert np.all(swell + shrink <= tension + shear)
+    assert np.all(np.diff(intact) <= 0)  # no bond re-forms
+    # breaks while swelling do not grow over sampling intervals without swelling, and
+    # likewise for shrinking (an interval may straddle a phase change)
+    def outside(code):
+        return (phase[1:] != code) & (phase[:-1] != code)
+    assert np.all(np.diff(swell)[outside(1)] == 0)
+    assert np.all(np.diff(shrink)[outside(3)] == 0)
+    assert swell[-1] > shrink[-1] > 0
+    png = tmp_path / "bond_stats.png"
+    subprocess.run([sys.executable, str(repo / "postprocess" / "plot_bond_stats.py"),
+                    str(run.workdir / "bond_stats.txt"), str(png)], check=True)
+    assert png.stat().st_size > 10000
