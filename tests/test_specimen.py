@@ -29,9 +29,10 @@ def loose(tmp_path, args, seed=1):
     return out
 
 
-def prepare(tmp_path, liggghts_bin, args, name, seed=1):
+def prepare(tmp_path, liggghts_bin, args, name, seed=1, overrides=()):
     work = tmp_path / name
-    subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *args,
+    extra = [w for name_value in overrides for w in ("--var", *name_value)]
+    subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *args, *extra,
                     "--seed", str(seed), "--workdir", str(work), "--liggghts", str(liggghts_bin)],
                    check=True, capture_output=True, timeout=300)
     return work, json.loads((work / "specimen.json").read_text())
@@ -110,3 +111,17 @@ def test_specimen_3d_dense_inside_mould(tmp_path, liggghts_bin):
     assert (np.hypot(x[:, 0], x[:, 1]) + r < 0.006 + 1e-6).all()
     assert (np.abs(x[:, 2]) + r < 0.012 + 1e-6).all()
     assert_no_overlap(x, r, tol=2e-6)
+
+
+def test_growth_restores_drawn_diameters_exactly_without_servo(tmp_path, liggghts_bin):
+    # an unreachable-high servo target switches the servo off (and shows --var overrides
+    # reach the script): the diameters are then the drawn ones, to round-off
+    work, result = prepare(tmp_path, liggghts_bin, TINY_2D, "noservo",
+                           overrides=[("p_target", "1e30"), ("settle_steps", "10")])
+    loose_data = liggghts_io.read_data(work / "loose.data")
+    growth = liggghts_io.read_vars(work / "loose.vars")["growth_factor"]
+    final = liggghts_io.read_data(work / "specimen.data")
+    assert final["diameter"] == pytest.approx(loose_data["diameter"] * growth, rel=1e-10)
+    # the default run's servo shrinks them a little
+    _, default = prepare(tmp_path, liggghts_bin, TINY_2D, "default")
+    assert default["mean_diameter"] < result["mean_diameter"]
