@@ -24,7 +24,6 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_property_atom.h"
-#include "group.h"
 #include "math_const.h"
 #include "memory.h"
 #include "modify.h"
@@ -491,8 +490,8 @@ void FixSwellShrink::post_run()
   if (comm->me == 0) {
     char msg[256];
     snprintf(msg, sizeof(msg), "Fix swell/shrink %s: forced " BIGINT_FORMAT
-             " neighbour list rebuilds in this run (" BIGINT_FORMAT " in total): growth "
-             "plus motion reached half the skin\n",
+             " neighbour list rebuilds in this run (" BIGINT_FORMAT " in total) where growth "
+             "plus motion since the last build reached half the skin\n",
              id, forced_rebuilds_run_, forced_rebuilds_total_);
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
@@ -530,15 +529,16 @@ double FixSwellShrink::compute_vector(int n)
 }
 
 /* ----------------------------------------------------------------------
-   the largest radius the schedule reaches: neighbour cutoff, bins, ghost
-   cutoff and mesh neighbour lists are sized for it at each run's init
-   (callers reduce the per-rank values over all ranks)
+   the largest radius the rest of the schedule reaches: neighbour cutoff,
+   bins, ghost cutoff and mesh neighbour lists are sized for it at each
+   run's init (callers reduce the per-rank values over all ranks)
 ------------------------------------------------------------------------- */
 
 double FixSwellShrink::max_rad(int type)
 {
   if (!fix_dini_) return 0.;
-  const double half_fmax = 0.5 * schedule_.max_relative_diameter();
+  const double t = schedule_time(update->ntimestep);
+  const double half_fmax = 0.5 * schedule_.max_relative_diameter_after(t);
   const double *dini = fix_dini_->vector_atom;
   double rmax = 0.;
   for (int i = 0; i < atom->nlocal; i++)

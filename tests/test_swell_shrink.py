@@ -75,7 +75,7 @@ def free_particles(diameters, dim=3, spacing=0.0025, density=2600.0):
     """Particles far apart on a line (no contacts), each with its own diameter."""
     lines = []
     n = len(diameters)
-    for i, d in enumerate(diameters):
+    for i in range(n):
         x = (i - (n - 1) / 2) * spacing
         lines.append(f"create_atoms 1 single {x} 0 0 units box")
     for i, d in enumerate(diameters):
@@ -192,18 +192,20 @@ def test_schedule_exact_after_timestep_changes(run_liggghts):
     assert run.thermo[-1]["sw[5]"][-1] == pytest.approx(6.5, rel=1e-12)
 
 
-def test_restart_mid_phase_continues_exactly(run_liggghts):
+@pytest.mark.parametrize("ranks_after", [1, 2])
+def test_restart_mid_phase_continues_exactly(run_liggghts, ranks_after):
     body = ("fix integr all nve/sphere\n"
             f"fix sw all swell/shrink {schedule_args(ASYM)}\n" + THERMO + "thermo 100\n")
     first = (header() + free_particles(POLY) + "timestep 1e-4\n" + body +
              "run 1234\nwrite_restart swell.restart\n")
     run1 = run_liggghts(first, subdir="first")
     # The restart is read in a new folder with a different timestep.
-    second = ("atom_modify map array\nnewton off\ncommunicate single vel yes\n"
+    second = (f"processors {ranks_after} 1 1\n"
+              "atom_modify map array\nnewton off\ncommunicate single vel yes\n"
               f"read_restart {run1.workdir / 'swell.restart'}\n"
               + header().split("create_box 1 box")[1] + "timestep 5e-5\n" + body
               + DUMP.format(every=100, name="dump.swell") + "run 8000\n")
-    run2 = run_liggghts(second, subdir="second")
+    run2 = run_liggghts(second, subdir="second", nprocs=ranks_after)
     assert "Resetting per-atom state of Fix swell_dini_sw" in run2.output
     frames = read_dump(run2.workdir / "dump.swell")
     check_frames(frames, POLY, ASYM, lambda s: 0.1234 + (s - 1234) * 5e-5)
@@ -253,13 +255,17 @@ def test_mass_and_inertia_follow_the_documented_choice(run_liggghts, dim, keep):
         else:
             assert_relative(density, rho, EXACT, f"density at {step}")
             assert_relative(m, rho * vol, 1e-12, f"mass at {step}")
-    if dim == 3:
-        # No torque: omega is unchanged, so E_rot = 0.5*(0.4 m r^2) w^2 tracks m r^2.
-        th = run.last_thermo()
-        for k, step in enumerate(th["Step"].astype(int)):
-            rows = frames[step]
-            expected = np.sum(0.5 * 0.4 * rows[:, 2] * rows[:, 1] ** 2 * 40.0 ** 2)
-            assert th["erot"][k] == pytest.approx(expected, rel=1e-12)
+    # No torque: omega is unchanged, so E_rot = 0.5*(k m r^2) w^2 follows the inertia,
+    # k = 0.4 for spheres and 0.5 for disks (compute erotate/sphere patched, 0004, to
+    # match fix nve/sphere).
+    k_inertia = 0.5 if dim == 2 else 0.4
+    th = run.last_thermo()
+    for k, step in enumerate(th["Step"].astype(int)):
+        f = eq12_relative_diameter(step * 1e-3, **params)
+        r = f * d0 / 2
+        m = m0 if keep == "mass" else rho * np.array([area_or_volume(ri) for ri in r])
+        expected = np.sum(0.5 * k_inertia * m * r ** 2 * 40.0 ** 2)
+        assert th["erot"][k] == pytest.approx(expected, rel=1e-12), step
 
 
 # ----------------------------------------------------------------- MPI migration
@@ -397,7 +403,16 @@ def packed_dini(k):
 PACKED_DINI_VARIABLE = "0.001*(0.95+0.04*(id*0.6180339887-floor(id*0.6180339887)))"
 
 
-def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50):
+def floor_stl(L):
+    """An ASCII STL square slightly larger than the box floor, at z = 0."""
+    a, b = -0.1 * L, 1.1 * L
+    tri = lambda p, q, r: ("facet normal 0 0 1\nouter loop\n" + "".join(
+        f"vertex {x!r} {y!r} 0\n" for x, y in (p, q, r)) + "endloop\nendfacet\n")
+    return "solid floor\n" + tri((a, a), (b, a), (b, b)) + tri((a, a), (b, b), (a, b)) + \
+           "endsolid floor\n"
+
+
+def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50, mesh_floor=False):
     """A dense simple-cubic packing (spacing 1 mm, D_ini 0.95-0.99 mm) in a rigid
     box of primitive walls; `grow` makes the particles swell and jam."""
     d0 = 0.001
@@ -414,7 +429,10 @@ def packed_box_script(skin, neigh, grow, n_side=5, nsteps=1500, every_out=50):
                 sets.append(f"set atom {k} diameter {packed_dini(k)!r} density 2600")
     walls = "\n".join(
         f"fix w{a}{i} all wall/gran model hertz tangential history primitive type 1 {a}plane {pos}"
-        for a in "xyz" for i, pos in enumerate((0, L)))
+        for a in "xyz" for i, pos in enumerate((0, L)) if not (mesh_floor and a == "z" and i == 0))
+    if mesh_floor:
+        walls += ("\nfix floor all mesh/surface file floor.stl type 1"
+                  "\nfix wfloor all wall/gran model hertz tangential history mesh n_meshes 1 meshes floor")
     return f"""
 atom_style sphere
 atom_modify map array
@@ -483,25 +501,26 @@ def read_contacts(path):
     return frames
 
 
-def overlapping_pairs(rows):
-    """Brute force over all pairs: which spheres overlap (r < ri + rj)."""
+def overlapping_pairs(rows, cdf=1.0):
+    """Brute force over all pairs: which are within contact distance, r < cdf*(ri + rj)."""
     ids, rad, x = rows[:, 0].astype(int), rows[:, 1], rows[:, 2:5]
     pairs = set()
     for a in range(len(ids)):
         d = x[a + 1:] - x[a]
         rsq = np.sum(d * d, axis=1)
-        hit = rsq < (rad[a] + rad[a + 1:]) ** 2
+        radsum_sq = (rad[a] + rad[a + 1:]) ** 2
+        hit = (rsq < radsum_sq) if cdf == 1.0 else ~(rsq > radsum_sq * cdf * cdf)
         for b in np.nonzero(hit)[0] + a + 1:
             pairs.add((min(ids[a], ids[b]), max(ids[a], ids[b])))
     return pairs
 
 
-def missed_contacts(run):
-    """Per output step: overlapping pairs that the pair style did not see."""
+def missed_contacts(run, cdf=1.0):
+    """Per output step: pairs within contact distance that the pair style did not see."""
     atoms = read_dump(run.workdir / "dump.atoms")
     seen = read_contacts(run.workdir / "dump.contacts")
     assert set(atoms) == set(seen)
-    missed = {s: overlapping_pairs(atoms[s]) - seen[s] for s in atoms}
+    missed = {s: overlapping_pairs(atoms[s], cdf) - seen[s] for s in atoms}
     return missed, seen
 
 
@@ -635,3 +654,158 @@ def test_example_cycle_runs_and_plots(run_liggghts, tmp_path):
     subprocess.run([sys.executable, str(repo / "postprocess" / "plot_scale_factor.py"),
                     str(run.workdir / "scale_factor.txt"), str(png)], check=True)
     assert png.stat().st_size > 10000
+
+
+# ----------------------------------------------------------------- clock edge cases
+
+def test_clock_follows_fix_dt_reset_within_a_run(run_liggghts):
+    """Falling particles: fix dt/reset shrinks dt every step as they speed up;
+    the schedule clock stays LIGGGHTS' simulated time and D/D_ini follows it."""
+    p = dict(PAPER, T_sw=0.05, T_sh=0.05)
+    script = (header(boundary="f f p") + free_particles(POLY) +
+              "timestep 1e-3\nfix integr all nve/sphere\n"
+              "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n"
+              "fix dtr all dt/reset 1 NULL 1e-3 1e-4 units box\n"
+              f"fix sw all swell/shrink {schedule_args(p)}\n"
+              "thermo_style custom step dt time f_sw[3] f_sw[5]\n"
+              "thermo_modify format float %.17g\nthermo 20\nrun 2600\n")
+    th = run_liggghts(script).last_thermo()
+    assert th["Dt"].max() / th["Dt"].min() > 10      # dt really changed, many times
+    assert th["Time"][-1] > 0.2                        # the whole schedule was covered
+    for t, mean, clock in zip(th["Time"], th["sw[3]"], th["sw[5]"]):
+        assert clock == pytest.approx(t, rel=1e-12, abs=1e-15)
+        assert mean == pytest.approx(eq12_relative_diameter(t, **p), rel=EXACT)
+
+
+def test_reset_timestep_does_not_turn_the_clock_back(run_liggghts):
+    script = (header() + free_particles(POLY) + "timestep 1e-3\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(PAPER)}\n" + THERMO + "thermo 100\n"
+              "run 1300\nreset_timestep 0\n"
+              + DUMP.format(every=100, name="dump.swell") + "run 3000\n")
+    run = run_liggghts(script)
+    check_frames(read_dump(run.workdir / "dump.swell"), POLY, PAPER, lambda s: 1.3 + s * 1e-3)
+
+
+# ----------------------------------------------------------------- ghosts
+
+def periodic_packing_script(grow, n_side=6, nsteps=1500):
+    """A periodic dense packing on 2 ranks (split in x): many contacts pair an
+    owned particle with a ghost, whose radius the other rank updates."""
+    d0 = 0.001
+    L = n_side * d0
+    rng = np.random.default_rng(5)
+    atoms, sets = [], []
+    k = 0
+    for ix in range(n_side):
+        for iy in range(n_side):
+            for iz in range(n_side):
+                k += 1
+                p = [(c + 0.5) * d0 + 0.00001 * (rng.random() - 0.5) for c in (ix, iy, iz)]
+                atoms.append(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r} units box")
+                sets.append(f"set atom {k} diameter {packed_dini(k)!r} density 2600")
+    return (header(boundary="p p p", before_box="processors 2 1 1", skin=2e-5)
+            .replace(f"block {-0.01} {0.01} {-0.01} {0.01} {-0.01} {0.01}",
+                     f"block 0 {L} 0 {L} 0 {L}")
+            + "\n".join(atoms) + "\n" + "\n".join(sets) + "\n"
+            + "timestep 1e-6\nfix integr all nve/sphere\n" + grow + "\n"
+            + "variable px equal vcm(all,x)*mass(all)\n"
+              "variable py equal vcm(all,y)*mass(all)\n"
+              "variable pz equal vcm(all,z)*mass(all)\n"
+              "variable pscale equal sqrt(2*mass(all)*ke)\n"
+              "thermo_style custom step ke v_px v_py v_pz v_pscale\n"
+              "thermo_modify format float %.17g\nthermo 250\n" + f"run {nsteps}\n")
+
+
+def momentum_drift(run):
+    """|total momentum| over the momentum scale sqrt(2 M KE), once moving."""
+    th = run.last_thermo()
+    p = np.sqrt(th["px"] ** 2 + th["py"] ** 2 + th["pz"] ** 2)
+    moving = th["pscale"] > 0
+    assert moving.sum() >= 5
+    return np.max(p[moving] / th["pscale"][moving])
+
+
+def test_ghosts_see_the_new_radius_in_the_same_step(run_liggghts):
+    """With newton off each rank computes a cross-rank pair force from its own
+    particle and the ghost. If a ghost's radius lagged a step, the two ranks
+    would disagree and total momentum (zero at rest) would drift."""
+    run = run_liggghts(periodic_packing_script(swell_fix(1500)), nprocs=2)
+    assert "2 by 1 by 1 MPI processor grid" in run.output
+    assert momentum_drift(run) < 1e-9
+
+
+@pytest.mark.stock
+def test_stock_adapt_breaks_momentum_on_two_ranks(stock_bin, run_liggghts):
+    """Negative control for the test above: stock fix adapt updates radii after
+    the communication (and sizes no cutoff for the growth)."""
+    run = run_liggghts(periodic_packing_script(stock_adapt(1500)), nprocs=2, binary=stock_bin)
+    assert momentum_drift(run) > 1e-5
+
+
+@pytest.mark.parametrize("neigh", ["delay 0 every 1 check yes", "delay 0 every 25 check yes"])
+def test_confined_swelling_on_a_mesh_floor_matches_rebuilding_every_step(run_liggghts, neigh):
+    """The floor is a mesh wall, whose neighbour list is binned for the largest
+    radius at init: with growth it must still see every particle touching it."""
+    nsteps = 1500
+    L = 5 * 0.001
+    files = {"floor.stl": floor_stl(L)}
+    runs = {}
+    for name, settings in (("small_skin", neigh), ("reference", "delay 0 every 1 check no")):
+        runs[name] = run_liggghts(packed_box_script(SMALL_SKIN, settings, swell_fix(nsteps),
+                                                    nsteps=nsteps, mesh_floor=True),
+                                  subdir=name, files=files)
+    a = read_dump(runs["small_skin"].workdir / "dump.atoms")
+    b = read_dump(runs["reference"].workdir / "dump.atoms")
+    bottom = a[nsteps][:, 4] - a[nsteps][:, 1] < 0  # particles pressed into the floor
+    assert bottom.sum() >= 20
+    for step in b:
+        assert np.max(np.abs(a[step][:, 2:5] - b[step][:, 2:5])) < 1e-12, step
+
+
+def test_particles_created_after_the_fix_but_before_the_start_swell(run_liggghts):
+    params = dict(ASYM, start=0.05)
+    script = (header() + "timestep 1e-4\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(params)}\n"
+              + free_particles(POLY)
+              + DUMP.format(every=100, name="dump.swell") + "run 4000\n")
+    run = run_liggghts(script)
+    check_frames(read_dump(run.workdir / "dump.swell"), POLY, params, lambda s: s * 1e-4)
+    assert "joined after the schedule started" not in run.output
+
+
+def test_particles_created_mid_schedule_keep_their_size_with_a_warning(run_liggghts):
+    script = (header() + free_particles(POLY[:3]) + "timestep 1e-4\nfix integr all nve/sphere\n"
+              f"fix sw all swell/shrink {schedule_args(ASYM)}\nrun 500\n"
+              "create_atoms 1 single 0.008 0.008 0 units box\n"
+              "set atom 4 diameter 0.001 density 2600\n"
+              + DUMP.format(every=100, name="dump.swell") + "run 1000\n")
+    run = run_liggghts(script)
+    assert "1 particles of the group joined after the schedule started" in run.output
+    frames = read_dump(run.workdir / "dump.swell")
+    for step, rows in frames.items():
+        f = eq12_relative_diameter(step * 1e-4, **ASYM)
+        assert_relative(2 * rows[:3, 1], f * np.array(POLY[:3]), EXACT, f"step {step}")
+        assert 2 * rows[3, 1] == 0.001
+
+
+def forced_rebuilds(run):
+    import re
+    return int(re.findall(r"forced (\d+) neighbour list rebuilds in this run", run.output)[-1])
+
+
+def test_contact_distance_factor_makes_the_fix_check_the_skin_itself(run_liggghts):
+    """Bonds act at a gap, up to cdf*(ri + rj): growth closes that distance cdf
+    times faster than LIGGGHTS' own radius-aware check assumes, so with cdf > 1
+    the fix forces rebuilds itself (with cdf = 1 LIGGGHTS' check suffices).
+    pair/gran/local lists only pairs with a force, so near pairs at a gap need a
+    gap-force model to be observed; here the forcing itself is checked."""
+    nsteps = 1500
+    counts = {}
+    for cdf in (1.0, 1.08):
+        neigh = f"delay 0 every 1 check yes contact_distance_factor {cdf}"
+        run = run_liggghts(packed_box_script(SMALL_SKIN, neigh, swell_fix(nsteps), nsteps=nsteps),
+                           subdir=f"cdf{cdf}")
+        counts[cdf] = forced_rebuilds(run)
+    assert counts[1.0] == 0
+    # radii grow 48 um at most; cdf*growth uses up the 1 um half skin ~50 times
+    assert counts[1.08] >= 40
