@@ -162,12 +162,14 @@ namespace ContactModels {
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
       // factor 2 leaves room for particles shrinking during a run. Bonds check
-      // it again every step (check_reach).
+      // it again every step (check_reach). A reach beyond half the smallest
+      // radius (huge t_mu/kn) is not registered: it would blow the neighbour
+      // cutoff up to the box size; such bonds check their actual gap instead.
       double rmin_local = 1e300, rmin = 1e300;
       for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
       MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
       if (rmin < 1e300 && rmin > 0.)
-        neighbor->register_contact_dist_factor(1. + 2.*max_reach/(2.*rmin));
+        neighbor->register_contact_dist_factor(1. + 2.*std::min(max_reach, 0.5*rmin)/(2.*rmin));
 
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
@@ -208,7 +210,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, kn, p.tensile_strength);
+      check_reach(sidata, hist, kn, p.tensile_strength, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
@@ -294,7 +296,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, kn, p.tensile_strength);
+      check_reach(scdata, hist, kn, p.tensile_strength, -deltan);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -426,13 +428,28 @@ namespace ContactModels {
       }
     }
 
-    // An intact bond must stay within the contact distance until it breaks.
-    void check_reach(const SurfacesCloseData & d, const double *hist, double kn, double t_mu)
+    // An intact bond must stay within the contact distance until it breaks,
+    // or its history (the bond) would vanish uncounted. A bond that can open
+    // more than half the radius sum (huge t_mu/kn, not registered in full) is
+    // fine while its actual gap stays below half the covered distance: a pair
+    // moves far less than that in one step.
+    void check_reach(const SurfacesCloseData & d, const double *hist, double kn, double t_mu,
+                     double gap)
     {
       const double reach = -hist[SLOT_REF_OVERLAP] + t_mu/kn;
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
+      if (reach > 0.5*d.radsum) {
+        if (gap < 0.5*covered) return;
+        snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and "
+                 "%d has opened a gap of %g m, half of the %g m the contact distance factor %g "
+                 "covers for these radii; it would break only at a gap of %g m (reference gap + "
+                 "t_mu/kn). Set 'neigh_modify contact_distance_factor %g' (or larger), or lower "
+                 "bondTensileStrength.", atom->tag[d.i], atom->tag[d.j], gap, covered,
+                 neighbor->contactDistanceFactor, reach, 1. + 4.*gap/d.radsum);
+        error->one(FLERR, msg);
+      }
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
                "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
                "distance factor %g covers only %g m for these radii. Set 'neigh_modify "

@@ -9,12 +9,16 @@
       5 bonds broken while it shrinks
       6 bonds formed in total
     2..6 are cumulative event counts kept per atom (property bondEvents), so
-    they survive migration and restarts; intact + broken = formed.
+    they survive migration and restarts; intact + broken = formed, and the
+    compute warns whenever that stops holding (bonds lost with atoms).
 ------------------------------------------------------------------------- */
 
 #include <mpi.h>
 #include "compute_bond_stats.h"
+#include <cmath>
+#include <cstdio>
 #include "atom.h"
+#include "comm.h"
 #include "bond_envelope_kernel.h"
 #include "bond_linear_formation.h"
 #include "error.h"
@@ -32,7 +36,8 @@ using namespace LAMMPS_NS;
 static const int N_STATS = 6;
 
 ComputeBondStats::ComputeBondStats(LAMMPS *lmp, int &iarg, int narg, char **arg) :
-  Compute(lmp, iarg, narg, arg), pair(NULL), fix_events(NULL), state_offset(-1)
+  Compute(lmp, iarg, narg, arg), pair(NULL), fix_events(NULL), state_offset(-1),
+  reported_missing(0.)
 {
   if (narg != iarg)
     error->all(FLERR, "Illegal compute bond/stats command: it takes no arguments");
@@ -102,4 +107,30 @@ void ComputeBondStats::compute_vector()
     }
   }
   MPI_Allreduce(local, vector, N_STATS, MPI_DOUBLE, MPI_SUM, world);
+  report_mismatch();
+}
+
+/* ----------------------------------------------------------------------
+   intact + broken falls short of formed when atoms leave a fixed boundary
+   (LIGGGHTS ignores lost atoms by default) or are deleted: say so, with the
+   counts, each time the difference changes
+------------------------------------------------------------------------- */
+
+void ComputeBondStats::report_mismatch()
+{
+  const double accounted = vector[0] + vector[1] + vector[2];
+  const double missing = vector[5] - accounted;
+  if (missing == reported_missing) return;
+  reported_missing = missing;
+  bigint nlocal = atom->nlocal, natoms_now = 0;
+  MPI_Allreduce(&nlocal, &natoms_now, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me != 0) return;
+  char msg[512];
+  snprintf(msg, sizeof(msg), "compute bond/stats %s: at step " BIGINT_FORMAT " intact %.0f + "
+           "broken %.0f = %.0f, but %.0f bonds were formed: %.0f %s with lost or deleted atoms "
+           "(" BIGINT_FORMAT " atoms now). 'thermo_modify lost error' stops at the first lost atom",
+           id, update->ntimestep, vector[0], vector[1] + vector[2], accounted, vector[5],
+           std::fabs(missing), missing > 0. ? "bonds vanished" : "formation counts vanished",
+           natoms_now);
+  error->warning(FLERR, msg);
 }

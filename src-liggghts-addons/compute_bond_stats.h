@@ -29,7 +29,9 @@ class ComputeBondStats : public Compute {
   class PairGran *pair;
   class FixPropertyAtom *fix_events;
   int state_offset;
+  double reported_missing;  // formed - intact - broken at the last warning
   long count_intact();
+  void report_mismatch();
 };
 
 }

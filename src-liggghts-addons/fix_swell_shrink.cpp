@@ -67,7 +67,8 @@ FixSwellShrink::FixSwellShrink(LAMMPS *lmp, int narg, char **arg) :
   r_build_(NULL),
   nmax_build_(0),
   forced_rebuilds_run_(0),
-  forced_rebuilds_total_(0)
+  forced_rebuilds_total_(0),
+  group_count_(-1)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix swell/shrink needs per-particle radius and mass: "
@@ -373,6 +374,7 @@ void FixSwellShrink::setup(int)
     error->warning(FLERR, msg);
   }
 
+  check_lost_particles();
   applied_relative_diameter_ = f_now;
   forced_rebuilds_run_ = 0;
   idle_until_ = -std::numeric_limits<double>::infinity();
@@ -460,7 +462,31 @@ void FixSwellShrink::setup_pre_neighbor()
 
 void FixSwellShrink::pre_neighbor()
 {
+  check_lost_particles();
   store_build_state();
+}
+
+/* ----------------------------------------------------------------------
+   particles leave at the exchange before a neighbour build (LIGGGHTS ignores
+   atoms lost through a fixed boundary by default) or are deleted between
+   runs: the group's size schedule must not shrink silently
+------------------------------------------------------------------------- */
+
+void FixSwellShrink::check_lost_particles()
+{
+  bigint local = 0, count = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) local++;
+  MPI_Allreduce(&local, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (group_count_ >= 0 && count < group_count_ && comm->me == 0) {
+    char msg[512];
+    snprintf(msg, sizeof(msg), "Fix swell/shrink %s: " BIGINT_FORMAT " particles of its group "
+             "were lost by step " BIGINT_FORMAT " (" BIGINT_FORMAT " left; they left the domain "
+             "or were deleted). 'thermo_modify lost error' stops at the first lost atom",
+             id, group_count_ - count, update->ntimestep, count);
+    error->warning(FLERR, msg);
+  }
+  group_count_ = count;
 }
 
 void FixSwellShrink::store_build_state()

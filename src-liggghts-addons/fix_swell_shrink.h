@@ -55,6 +55,7 @@ class FixSwellShrink : public Fix {
   void rebase_clock(bigint step);
   void apply_diameters(double relative_diameter);
   void store_build_state();
+  void check_lost_particles();
   double mean_relative_diameter();
   void check_group_overlap();
   void capture_initial_diameters(bool only_missing);
@@ -83,6 +84,7 @@ class FixSwellShrink : public Fix {
   int nmax_build_;
   bigint forced_rebuilds_run_;
   bigint forced_rebuilds_total_;
+  bigint group_count_;   // particles of the group at the last check, -1 before the first
 };
 
 }
