@@ -63,6 +63,10 @@ namespace ContactModels {
   template<>
   class CohesionModel<COHESION_BOND_LINEAR> : public CohesionModelBase {
 
+    // smallest reach registered for the contact distance, in units of the
+    // smallest radius: room for one step's separation of a bond about to break
+    static constexpr double MIN_REACH_MARGIN = 0.05;
+
     // history slots, in this order
     enum { SLOT_STATE = 0, SLOT_REF_OVERLAP, SLOT_SHEAR, SLOT_NORMAL_FORCE = SLOT_SHEAR + 3,
            SLOT_TENSILE_CAPACITY, N_SLOTS };
@@ -165,11 +169,15 @@ namespace ContactModels {
       // it again every step (check_reach). A reach beyond half the smallest
       // radius (huge t_mu/kn) is not registered: it would blow the neighbour
       // cutoff up to the box size; such bonds check their actual gap instead.
+      // A tiny reach (t_mu -> 0) gets a margin: a pair that jumps from overlap
+      // past the covered gap in one step is never seen at a gap, so its bond
+      // would vanish without being counted as broken (check_step guards it).
       double rmin_local = 1e300, rmin = 1e300;
       for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
       MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
       if (rmin < 1e300 && rmin > 0.)
-        neighbor->register_contact_dist_factor(1. + 2.*std::min(max_reach, 0.5*rmin)/(2.*rmin));
+        neighbor->register_contact_dist_factor(
+            1. + 2.*std::max(std::min(max_reach, 0.5*rmin), MIN_REACH_MARGIN*rmin)/(2.*rmin));
 
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
@@ -229,6 +237,7 @@ namespace ContactModels {
         return;
       }
 
+      if (update_history) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
         // stock spring: its own increment of this step brings it to exactly 0
@@ -305,8 +314,10 @@ namespace ContactModels {
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
         return;
       }
-      if (update_history)
+      if (update_history) {
+        check_step(scdata, -deltan, vn, dt);
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
+      }
       const double scale = update_history ? 1. : v.shear_scale;
 
       // viscous damping as the normal and tangential models apply it in contact
@@ -456,6 +467,24 @@ namespace ContactModels {
                "contact_distance_factor %g' (or larger) before the run.",
                atom->tag[d.i], atom->tag[d.j], reach, neighbor->contactDistanceFactor, covered,
                1. + 2.*reach/d.radsum);
+      error->one(FLERR, msg);
+    }
+
+    // An intact bond must still be within the contact distance next step, or it
+    // would leave the neighbour list unseen: its bond would vanish uncounted.
+    // vn > 0 is separation; twice this step's separation allows for acceleration.
+    void check_step(const SurfacesCloseData & d, double gap, double vn, double dt)
+    {
+      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
+      const double next_gap = gap + 2.*std::max(vn, 0.)*dt;
+      if (next_gap < covered) return;
+      char msg[512];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and %d "
+               "(gap %g m) separates by %g m per step and could leave the contact distance "
+               "(%g m, contact distance factor %g) before it is evaluated again, losing the "
+               "bond uncounted. Reduce the time step or set 'neigh_modify "
+               "contact_distance_factor %g' (or larger).", atom->tag[d.i], atom->tag[d.j],
+               gap, vn*dt, covered, neighbor->contactDistanceFactor, 1. + 2.*next_gap/d.radsum);
       error->one(FLERR, msg);
     }
 
