@@ -64,6 +64,10 @@ namespace ContactModels {
   template<>
   class CohesionModel<COHESION_BOND_LINEAR> : public CohesionModelBase {
 
+    // smallest reach registered for the contact distance, in units of the
+    // smallest radius: room for one step's separation of a bond about to break
+    static constexpr double MIN_REACH_MARGIN = 0.05;
+
     // history slots, in this order
     enum { SLOT_STATE = 0, SLOT_REF_OVERLAP, SLOT_SHEAR, SLOT_NORMAL_FORCE = SLOT_SHEAR + 3,
            SLOT_TENSILE_CAPACITY, N_SLOTS };
@@ -166,12 +170,18 @@ namespace ContactModels {
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
       // factor 2 leaves room for particles shrinking during a run. Bonds check
-      // it again every step (check_reach).
+      // it again every step (check_reach). A reach beyond half the smallest
+      // radius (huge t_mu/kn) is not registered: it would blow the neighbour
+      // cutoff up to the box size; such bonds check their actual gap instead.
+      // A tiny reach (t_mu -> 0) gets a margin: a pair that jumps from overlap
+      // past the covered gap in one step is never seen at a gap, so its bond
+      // would vanish without being counted as broken (check_step guards it).
       double rmin_local = 1e300, rmin = 1e300;
       for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
       MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
       if (rmin < 1e300 && rmin > 0.)
-        neighbor->register_contact_dist_factor(1. + 2.*max_reach/(2.*rmin));
+        neighbor->register_contact_dist_factor(
+            1. + 2.*std::max(std::min(max_reach, 0.5*rmin), MIN_REACH_MARGIN*rmin)/(2.*rmin));
 
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
@@ -212,7 +222,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist);
+      check_reach(sidata, hist, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
@@ -297,7 +307,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist);
+      check_reach(scdata, hist, -deltan);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -431,19 +441,51 @@ namespace ContactModels {
       }
     }
 
-    // An intact bond must stay within the contact distance until it breaks.
-    void check_reach(const SurfacesCloseData & d, const double *hist)
+    // An intact bond must stay within the contact distance until it breaks,
+    // or its history (the bond) would vanish uncounted. A bond that can open
+    // more than half the radius sum (huge t_mu/kn, not registered in full) is
+    // fine while its actual gap stays below half the covered distance: a pair
+    // moves far less than that in one step.
+    void check_reach(const SurfacesCloseData & d, const double *hist, double gap)
     {
       const double reach = -hist[SLOT_REF_OVERLAP] + tensile_reach[d.itype*ntypes_1 + d.jtype];
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
+      if (reach > 0.5*d.radsum) {
+        if (gap < 0.5*covered) return;
+        snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and "
+                 "%d has opened a gap of %g m, half of the %g m the contact distance factor %g "
+                 "covers for these radii; it would break only at a gap of %g m (reference gap + "
+                 "t_mu/kn). Set 'neigh_modify contact_distance_factor %g' (or larger), or lower "
+                 "bondTensileStrength.", atom->tag[d.i], atom->tag[d.j], gap, covered,
+                 neighbor->contactDistanceFactor, reach, 1. + 4.*gap/d.radsum);
+        error->one(FLERR, msg);
+      }
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
                "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
                "distance factor %g covers only %g m for these radii. Set 'neigh_modify "
                "contact_distance_factor %g' (or larger) before the run.",
                atom->tag[d.i], atom->tag[d.j], reach, neighbor->contactDistanceFactor, covered,
                1. + 2.*reach/d.radsum);
+      error->one(FLERR, msg);
+    }
+
+    // An intact bond must still be within the contact distance next step, or it
+    // would leave the neighbour list unseen: its bond would vanish uncounted.
+    // vn > 0 is separation; twice this step's separation allows for acceleration.
+    void check_step(const SurfacesCloseData & d, double gap, double vn, double dt)
+    {
+      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
+      const double next_gap = gap + 2.*std::max(vn, 0.)*dt;
+      if (next_gap < covered) return;
+      char msg[512];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and %d "
+               "(gap %g m) separates by %g m per step and could leave the contact distance "
+               "(%g m, contact distance factor %g) before it is evaluated again, losing the "
+               "bond uncounted. Reduce the time step or set 'neigh_modify "
+               "contact_distance_factor %g' (or larger).", atom->tag[d.i], atom->tag[d.j],
+               gap, vn*dt, covered, neighbor->contactDistanceFactor, 1. + 2.*next_gap/d.radsum);
       error->one(FLERR, msg);
     }
 
