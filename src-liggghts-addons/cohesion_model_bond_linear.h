@@ -185,17 +185,38 @@ namespace ContactModels {
     void endSurfacesIntersect(SurfacesIntersectData&, ForceData&, ForceData&) {}
 
     // Overlapping surfaces. The normal model has applied kn*delta + damping.
+    // Kept small so that it inlines into the pair loop: an unbonded or broken
+    // contact then costs one test of its state (bench/README.md, section 3).
     void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
       if (sidata.is_wall || !sidata.contact_history) return;
+      const double state = sidata.contact_history[history_offset];
+      if (state == SlakingBond::BOND_INTACT ||
+          (state == SlakingBond::BOND_NONE && formation_requested(sidata)))
+        bonded_intersect(sidata, i_forces, j_forces);
+    }
+
+    // Surfaces apart, within the contact distance: only bonds act here.
+    void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (scdata.is_wall || !scdata.contact_history) return;
+      const double state = scdata.contact_history[history_offset];
+      if (state == SlakingBond::BOND_INTACT ||
+          (state == SlakingBond::BOND_NONE && formation_requested(scdata))) {
+        bonded_close(scdata, i_forces, j_forces);
+      } else if (state != SlakingBond::BOND_NONE && scdata.contact_flags) {
+        *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
+      }
+    }
+
+  private:
+    __attribute__((noinline))
+    void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
       double * const hist = &sidata.contact_history[history_offset];
       const bool update_history = sidata.computeflag && sidata.shearupdate;
 
-      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
-        if (!formation_requested(sidata)) return;
-        form_bond(sidata, hist, 0.);
-      }
-      if (hist[SLOT_STATE] != SlakingBond::BOND_INTACT) return;
+      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
 
       double * const tangential_shear = &sidata.contact_history[tangential_offset];
       const double dt = update->dt;
@@ -242,22 +263,17 @@ namespace ContactModels {
       apply(sidata, F, i_forces, j_forces);
     }
 
-    // Surfaces apart, within the contact distance: only bonds act here.
-    void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
+    // an intact bond at a gap, or an unbonded pair while form_bonds runs
+    __attribute__((noinline))
+    void bonded_close(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
     {
-      if (scdata.is_wall || !scdata.contact_history) return;
       double * const hist = &scdata.contact_history[history_offset];
-      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE && !formation_requested(scdata)) return;
       const double r = std::sqrt(scdata.rsq);
       const double deltan = scdata.radsum - r;
 
       if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
         if (-deltan > gap_tolerance) return;
         form_bond(scdata, hist, deltan);
-      }
-      if (hist[SLOT_STATE] != SlakingBond::BOND_INTACT) {
-        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
-        return;
       }
 
       const bool update_history = scdata.computeflag && scdata.shearupdate;
@@ -333,7 +349,6 @@ namespace ContactModels {
       if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
     }
 
-  private:
     ContactModelBase *cmb;
     int history_offset;
     int tangential_offset;
