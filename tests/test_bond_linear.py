@@ -38,6 +38,23 @@ def test_tension_break_at_t_mu(run_liggghts, settings):
     assert b["bs[2]"][-1] == 1 and b["bs[3]"][-1] == 0 and b["bs[6]"][-1] == 1
 
 
+def test_envelope_is_tested_on_the_elastic_force(run_liggghts):
+    """With strong normal damping (about 10 N at the pulling speed) the bond still breaks
+    when the elastic force kn*delta reaches -t_mu, not the total force."""
+    meff = 0.5 * sc.RHO * np.pi / 6 * D**3
+    gamman = 10.0 / (meff * PULL)
+    script = sc.pair_script(D, 1200, velocity=(PULL, 0, 0)).replace(
+        "gamman peratomtypepair 1 0.0", f"gamman peratomtypepair 1 {gamman!r}")
+    b, fn, ft, r = rows(run_liggghts(script))
+    intact = b["bs[1]"] == 1
+    damping = fn[intact][5:] - KN * (D - r[intact][5:])
+    assert np.allclose(damping, -10.0, rtol=1e-3)  # the damping really acts
+    last = np.nonzero(intact)[0][-1]
+    assert abs(KN * (D - r[last]) + T_MU) <= 0.01 * T_MU
+    assert abs(KN * (D - r[last + 1]) + T_MU) <= 0.01 * T_MU
+    assert -fn[last] > 1.05 * T_MU  # the total force went past t_mu before the break
+
+
 def test_gap_bond_is_stress_free_at_formation(run_liggghts):
     gap = 5e-7
     run = run_liggghts(sc.pair_script(D + gap, 1200, velocity=(PULL, 0, 0),
