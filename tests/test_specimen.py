@@ -88,6 +88,8 @@ def test_specimen_2d_dense_reproducible(tmp_path, liggghts_bin):
     # a 12 mm box is only 12 disks wide: wall layers make it looser than the full size
     assert 0.12 < result["porosity"] < 0.24
     assert result["mean_diameter"] == pytest.approx(1e-3, rel=0.03)
+    # the count follows from the box: 0.84 of 144 mm2 in disks of mean area 0.796 mm2
+    assert 145 <= result["particles"] <= 160
     data = liggghts_io.read_data(work / "specimen.data")
     assert len(data["id"]) == result["particles"]
     x, r = data["x"][:, :2], 0.5 * data["diameter"]

@@ -180,8 +180,6 @@ def main(argv=None):
             f.write(f"variable {name} equal {value:.16e}\n")
         f.write(f"variable growth_factor equal {1.0 / shrink:.16e}\n")
         f.write(f"variable d_mean equal {d_mean:.16e}\n")
-        f.write(f"variable d_max equal {final.max():.16e}\n")
-        f.write(f"variable n_particles equal {len(final)}\n")
     print(f"loose_packing.py: {len(final)} particles, shrink {shrink:.4f}, "
           f"wrote {a.out}.data and {a.out}.vars")
 
