@@ -27,7 +27,8 @@ import specimen_measures
 from liggghts_io import read_dump
 from results import write_results
 
-COUNT_COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count")
+COUNT_COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
+                 "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking")
 PHASE_NAMES = {1: "swelling", 2: "wet_dwell", 3: "shrinking", 4: "dry_dwell"}
 
 
@@ -50,7 +51,9 @@ def read_frames(run_dir) -> list:
 
 
 def phase_losses(counts) -> list:
-    """Net bond loss of every phase: count at its start minus count at its end."""
+    """Bond losses of every phase: net (intact count at its start minus at its end) and,
+    with the bond model, the bonds broken in it (from the cumulative swelling/shrinking
+    counts of compute bond/stats; 0 with the stock stand-in)."""
     phase, cycle, bonds = counts["phase"], counts["cycle"], counts["bond_count"]
     losses = []
     start = 0
@@ -60,10 +63,13 @@ def phase_losses(counts) -> list:
             if code in PHASE_NAMES:
                 # a phase ends where the next begins: its last count is the next row's first
                 end = min(k, len(phase) - 1)
+                broken = counts.get(f"broken_{PHASE_NAMES[code]}")
                 losses.append({"cycle": int(cycle[start]), "phase": PHASE_NAMES[code],
                                "bonds_at_start": float(bonds[start]),
                                "bonds_at_end": float(bonds[end]),
-                               "net_loss": float(bonds[start] - bonds[end])})
+                               "net_loss": float(bonds[start] - bonds[end]),
+                               "broken": 0.0 if broken is None
+                               else float(broken[end] - broken[start])})
             start = k
     return losses
 

@@ -1,9 +1,12 @@
 """input-scripts/cluster/run_case.sbatch, run outside SLURM with a stand-in `sbatch` that
 only records its arguments: fresh start, successor queueing, resume from the newer
-checkpoint, fallback to the older one when the newer is cut short, and the early exit
-of a finished run. The case is the single-disk compression scene (seconds)."""
+checkpoint, a partial checkpoint left by a kill ignored, and the early exit of a
+finished run. The case is the single-disk compression scene (seconds).
+
+A killed LIGGGHTS may leave its process behind; every job runs in its own session and
+the whole session is killed if it outlives its timeout."""
 import os
-import shutil
+import signal
 import subprocess
 from pathlib import Path
 
@@ -28,8 +31,16 @@ def job(work, liggghts_bin, job_id, strain_max, chain=0):
                 "SLURM_JOB_ID": str(job_id), "SLURM_NTASKS": "1", "CHAIN": str(chain),
                 "LIGGGHTS": str(liggghts_bin), "CASE_SCRIPT": "in.compression2d",
                 "CASE_VARS": f"{CASE_VARS} -var strain_max {strain_max}"})
-    return subprocess.run(["bash", str(TEMPLATE)], cwd=work, env=env, capture_output=True,
-                          text=True, errors="replace", timeout=300)
+    proc = subprocess.Popen(["bash", str(TEMPLATE)], cwd=work, env=env, text=True,
+                            errors="replace", stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
 def first_step(path):
@@ -38,7 +49,7 @@ def first_step(path):
 
 def test_fresh_then_resume_then_done(tmp_path, liggghts_bin):
     work = case_dir(tmp_path, disks_data([(0.0, 0.0)]))
-    # job 1: a run of 400 steps, as if the wall time ended there (checkpoints at 200, 400)
+    # job 1: a run of 400 steps, as if the wall time ended there (checkpoint at step 200)
     first = job(work, liggghts_bin, 101, strain_max=0.004)
     assert first.returncode == 0, first.stdout + first.stderr
     assert "--dependency=afterany:101" in (work / "sbatch.calls").read_text()
@@ -47,26 +58,23 @@ def test_fresh_then_resume_then_done(tmp_path, liggghts_bin):
     # job 2 resumes from the newer checkpoint and runs on to the longer end
     second = job(work, liggghts_bin, 102, strain_max=0.008, chain=1)
     assert second.returncode == 0, second.stdout + second.stderr
-    assert "resuming from ckpt.a.restart as run_tag 1" in second.stdout or \
-        "resuming from ckpt.b.restart as run_tag 1" in second.stdout
-    assert first_step(work / "stress_strain.1.txt") > 400
+    assert "resuming from ckpt.1.restart as run_tag 1" in second.stdout
+    assert 200 < first_step(work / "stress_strain.1.txt") <= 220
     # job 3: the run is complete
     third = job(work, liggghts_bin, 103, strain_max=0.008, chain=2)
     assert third.returncode == 0 and "run is complete" in third.stdout
     assert "afterany:103" not in (work / "sbatch.calls").read_text()
 
 
-def test_truncated_newest_checkpoint_falls_back_to_older(tmp_path, liggghts_bin):
+def test_partial_checkpoint_of_a_killed_run_is_ignored(tmp_path, liggghts_bin):
     work = case_dir(tmp_path, disks_data([(0.0, 0.0)]))
     assert job(work, liggghts_bin, 201, strain_max=0.004).returncode == 0
     (work / "final.restart").unlink()
-    newest, older = sorted(work.glob("ckpt.*.restart"), key=os.path.getmtime, reverse=True)
-    data = newest.read_bytes()
-    newest.write_bytes(data[:len(data) // 3])      # cut short by the kill
-    os.utime(newest)                               # and still the newest
+    # killed while writing its next checkpoint: a cut, newer temporary file
+    data = (work / "ckpt.1.restart").read_bytes()
+    (work / "ckpt.partial.restart").write_bytes(data[:len(data) // 3])
     second = job(work, liggghts_bin, 202, strain_max=0.006, chain=1)
     assert second.returncode == 0, second.stdout + second.stderr
-    assert f"resuming from {older.name}" in second.stdout
-    # resumed from step 200, the older checkpoint
+    # the only complete checkpoint, ckpt.1 (step 200), is the one resumed
+    assert "resuming from ckpt.1.restart" in second.stdout
     assert 200 < first_step(work / "stress_strain.1.txt") <= 220
-    shutil.rmtree(work / "fake_bin")

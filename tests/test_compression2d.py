@@ -36,8 +36,7 @@ def case_dir(tmp_path, data, half_width=0.003):
     work = tmp_path / "compression2d"
     work.mkdir(parents=True)
     shutil.copy(CASE / "in.compression2d", work)
-    (tmp_path / "common").mkdir()
-    shutil.copy(REPO / "input-scripts" / "common" / "contact_stock.in", tmp_path / "common")
+    shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")
     (work / "specimen.data").write_text(data)
     subprocess.run([sys.executable, str(CASE / "make_platen_stl.py"), "--half-width",
                     str(half_width), "--half-depth", "1.5e-3", "--out", str(work / "platen.stl")],
@@ -88,7 +87,7 @@ def test_resume_from_checkpoint_continues_the_curve(tmp_path, liggghts_bin):
     whole = compression2d.read_curve(work)
     for f in work.glob("stress_strain.*.txt"):
         f.unlink()
-    shutil.copy(work / "ckpt.a.restart", work / "at200.restart")
+    shutil.copy(work / "ckpt.1.restart", work / "at200.restart")  # steps 200, 600, ...
     restarted = run_case(work, liggghts_bin, start="resume", restart_file="at200.restart",
                          run_tag=1, strain_max=0.004, output_every=20, checkpoint_every=200,
                          thermo_every=100)

@@ -8,12 +8,11 @@
 # Each job: exits at once if the run is finished (final.restart exists); otherwise
 # queues its own successor (afterany: it starts when this job ends for any reason,
 # including the wall-time kill), then starts LIGGGHTS fresh or resumes it from the
-# newer of the two alternating checkpoints ckpt.a.restart / ckpt.b.restart (the older
-# one if the newer was cut short by the kill). Every run gets its own run_tag
-# (run_tag.count), so its output files sit beside the earlier ones.
-# The case script must support: -var start fresh|resume, -var restart_file F,
-# -var run_tag N, and write checkpoints with `restart N ckpt.a.restart ckpt.b.restart`
-# and `write_restart final.restart` at the end (in.compression2d does).
+# newer of the two alternating checkpoints ckpt.0.restart / ckpt.1.restart. Every run
+# gets its own run_tag (run_tag.count), so its output files sit beside the earlier ones.
+# The case script must support -var start fresh|resume, -var restart_file F and
+# -var run_tag N, and run through ../common/run_with_checkpoints.in (in.compression2d
+# and in.slaking2d do).
 #
 #SBATCH --job-name=slaking-case
 #SBATCH --nodes=1
@@ -50,20 +49,13 @@ run_liggghts() {  # run_liggghts START_ARGS... ; the log name carries the job id
     $CASE_VARS -log "log.${SLURM_JOB_ID}.liggghts"
 }
 
-checkpoints=$(ls -t ckpt.a.restart ckpt.b.restart 2>/dev/null || true)
-if [ -z "$checkpoints" ]; then
+# checkpoints are complete by construction (written under a temporary name, then
+# renamed: ../common/run_with_checkpoints.in); a ckpt.partial.restart left by a kill
+# mid-write is ignored
+newest=$(ls -t ckpt.0.restart ckpt.1.restart 2>/dev/null | head -n 1 || true)
+if [ -z "$newest" ]; then
   run_liggghts -var start fresh
-  exit
+else
+  echo "run_case.sbatch: resuming from $newest as run_tag $run_tag"
+  run_liggghts -var start resume -var restart_file "$newest"
 fi
-for restart_file in $checkpoints; do   # newest first
-  echo "run_case.sbatch: resuming from $restart_file as run_tag $run_tag"
-  if run_liggghts -var start resume -var restart_file "$restart_file"; then
-    exit 0
-  fi
-  # a checkpoint cut short by the wall-time kill fails in read_restart, before any
-  # thermo output: then try the older one; a failure later in the run is final
-  if grep -q "^ *Step" "log.${SLURM_JOB_ID}.liggghts"; then
-    exit 1
-  fi
-done
-exit 1
