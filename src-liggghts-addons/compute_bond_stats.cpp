@@ -10,7 +10,8 @@
       6 bonds formed in total
     2..6 are cumulative event counts kept per atom (property bondEvents), so
     they survive migration and restarts; intact + broken = formed, and the
-    compute warns whenever that stops holding (bonds lost with atoms).
+    compute warns whenever that stops holding or either side falls (bonds lost
+    with atoms).
 ------------------------------------------------------------------------- */
 
 #include <mpi.h>
@@ -37,7 +38,7 @@ static const int N_STATS = 6;
 
 ComputeBondStats::ComputeBondStats(LAMMPS *lmp, int &iarg, int narg, char **arg) :
   Compute(lmp, iarg, narg, arg), pair(NULL), fix_events(NULL), state_offset(-1),
-  reported_missing(0.)
+  accounted_before(0.), formed_before(0.), missing_before(0.)
 {
   if (narg != iarg)
     error->all(FLERR, "Illegal compute bond/stats command: it takes no arguments");
@@ -107,30 +108,36 @@ void ComputeBondStats::compute_vector()
     }
   }
   MPI_Allreduce(local, vector, N_STATS, MPI_DOUBLE, MPI_SUM, world);
-  report_mismatch();
+  report_losses();
 }
 
 /* ----------------------------------------------------------------------
-   intact + broken falls short of formed when atoms leave a fixed boundary
-   (LIGGGHTS ignores lost atoms by default) or are deleted: say so, with the
-   counts, each time the difference changes
+   Without losses intact + broken = formed, and both sides only grow. Atoms
+   that leave a fixed boundary (LIGGGHTS ignores lost atoms by default) or
+   are deleted take their bonds and the event counts they hold with them:
+   say so, with the counts, each time that happens
 ------------------------------------------------------------------------- */
 
-void ComputeBondStats::report_mismatch()
+void ComputeBondStats::report_losses()
 {
   const double accounted = vector[0] + vector[1] + vector[2];
-  const double missing = vector[5] - accounted;
-  if (missing == reported_missing) return;
-  reported_missing = missing;
+  const double formed = vector[5];
+  const bool lost = accounted < accounted_before || formed < formed_before ||
+                    formed - accounted != missing_before;
+  const double accounted_was = accounted_before, formed_was = formed_before;
+  accounted_before = accounted;
+  formed_before = formed;
+  missing_before = formed - accounted;
+  if (!lost) return;
   bigint nlocal = atom->nlocal, natoms_now = 0;
   MPI_Allreduce(&nlocal, &natoms_now, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (comm->me != 0) return;
   char msg[512];
   snprintf(msg, sizeof(msg), "compute bond/stats %s: at step " BIGINT_FORMAT " intact %.0f + "
-           "broken %.0f = %.0f, but %.0f bonds were formed: %.0f %s with lost or deleted atoms "
-           "(" BIGINT_FORMAT " atoms now). 'thermo_modify lost error' stops at the first lost atom",
-           id, update->ntimestep, vector[0], vector[1] + vector[2], accounted, vector[5],
-           std::fabs(missing), missing > 0. ? "bonds vanished" : "formation counts vanished",
-           natoms_now);
+           "broken %.0f = %.0f (before: %.0f), formed %.0f (before: %.0f): bonds or their "
+           "counts vanished with lost or deleted atoms (" BIGINT_FORMAT " atoms now). "
+           "'thermo_modify lost error' stops at the first lost atom",
+           id, update->ntimestep, vector[0], vector[1] + vector[2], accounted, accounted_was,
+           formed, formed_was, natoms_now);
   error->warning(FLERR, msg);
 }

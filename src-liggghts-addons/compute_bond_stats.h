@@ -29,9 +29,10 @@ class ComputeBondStats : public Compute {
   class PairGran *pair;
   class FixPropertyAtom *fix_events;
   int state_offset;
-  double reported_missing;  // formed - intact - broken at the last warning
+  // intact + broken, formed, and their difference at the last invocation
+  double accounted_before, formed_before, missing_before;
   long count_intact();
-  void report_mismatch();
+  void report_losses();
 };
 
 }
