@@ -35,7 +35,10 @@ def critical_step():
 
 
 def lattice_script(n=4, overlap=5e-6, t_mu=1e-6, c_mu=1e-6, steps=1000, dt=1e-8, gamman=0.0,
-                   thermo=10, velocities="", extra="", dump_every=0, cdf=None):
+                   thermo=10, velocities="", extra="", dump_every=0, cdf=None, bond=True,
+                   walls=False):
+    """walls=True: six primitive walls, each overlapping its face particles by `overlap`:
+    the compressed lattice is then in static equilibrium."""
     a = D - overlap
     box = 0.01
     props = "\n".join(
@@ -69,7 +72,7 @@ pair_style gran model hooke/stiffness tangential history cohesion bond/linear ro
 pair_coeff * *
 timestep {dt!r}
 fix integr all nve/sphere
-form_bonds
+{wall_fixes(n, a, overlap) if walls else ""}{"form_bonds" if bond else ""}
 {velocities}
 compute bs all bond/stats
 compute erot all erotate/sphere
@@ -83,6 +86,13 @@ thermo_modify format float %.17g norm no lost error
 thermo {thermo}
 run {steps}
 """
+
+
+def wall_fixes(n, a, overlap):
+    lo, hi = -(D / 2 - overlap), (n - 1) * a + D / 2 - overlap
+    return "".join(
+        f"fix wall{c}{k} all wall/gran model hooke/stiffness tangential history primitive "
+        f"type 1 {c}plane {pos!r}\n" for c in "xyz" for k, pos in enumerate((lo, hi)))
 
 
 def read_local(path):
