@@ -61,8 +61,15 @@ FixCheckTimestepLinear::FixCheckTimestepLinear(LAMMPS *lmp, int narg, char **arg
       snprintf(msg, sizeof(msg), "keyword '%s' needs a value", arg[iarg]);
       error->fix_error(FLERR, this, msg);
     }
-    if (strcmp(arg[iarg], "every") == 0)
-      nevery = static_cast<int>(parse_in_range(error, this, "every", arg[iarg+1], 1, 1e9));
+    if (strcmp(arg[iarg], "every") == 0) {
+      const double every = parse_in_range(error, this, "every", arg[iarg+1], 1, 1e9);
+      if (every != std::floor(every)) {
+        char msg[128];
+        snprintf(msg, sizeof(msg), "'every %s': expected an integer >= 1", arg[iarg+1]);
+        error->fix_error(FLERR, this, msg);
+      }
+      nevery = static_cast<int>(every);
+    }
     else if (strcmp(arg[iarg], "warn_fraction") == 0)
       warn_fraction = parse_in_range(error, this, "warn_fraction", arg[iarg+1], 1e-12, huge);
     else if (strcmp(arg[iarg], "error_fraction") == 0)
