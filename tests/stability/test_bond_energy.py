@@ -132,9 +132,9 @@ def test_damped_bonded_cluster_never_gains_energy(run_liggghts):
 
 
 @pytest.mark.long
-def test_undamped_bonded_cluster_conserves_energy_1e6_steps(run_liggghts):
-    """Long version of 5a: 1e6 steps, the same tolerance."""
-    every = 10000
-    run = run_liggghts(energy_script(0.0, steps=1000000, every=every))
+def test_undamped_bonded_cluster_conserves_energy_1e7_steps(run_liggghts):
+    """Long version of 5a: 1e7 steps, the same tolerance (no secular drift)."""
+    every = 100000
+    run = run_liggghts(energy_script(0.0, steps=10000000, every=every))
     _, energy, _, _ = total_energy(run, every)
     assert np.max(np.abs(energy / energy[0] - 1)) < ENERGY_TOLERANCE

@@ -124,7 +124,7 @@ def test_aggressive_swelling_with_sparse_list_checks_and_bonds(run_liggghts):
 
 @pytest.mark.long
 def test_aggressive_swelling_on_two_ranks_long(run_liggghts):
-    """Two ranks, ten times more steps (the same growth, slower): the same bounds."""
-    steps = 20000
-    check_swelling_run(run_liggghts(script(steps=steps, swell_steps=steps, out=1000),
+    """Two ranks, 100 times more steps (the same growth, slower): the same bounds."""
+    steps = 200000
+    check_swelling_run(run_liggghts(script(steps=steps, swell_steps=steps, out=10000),
                                     nprocs=2), steps)
