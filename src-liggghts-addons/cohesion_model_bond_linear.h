@@ -237,7 +237,7 @@ namespace ContactModels {
         return;
       }
 
-      if (update_history) check_step(sidata, -sidata.deltan, sidata.vn, dt);
+      if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
         // stock spring: its own increment of this step brings it to exactly 0
@@ -314,10 +314,9 @@ namespace ContactModels {
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
         return;
       }
-      if (update_history) {
-        check_step(scdata, -deltan, vn, dt);
+      if (scdata.computeflag) check_step(scdata, -deltan, vn, dt);
+      if (update_history)
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
-      }
       const double scale = update_history ? 1. : v.shear_scale;
 
       // viscous damping as the normal and tangential models apply it in contact
@@ -473,6 +472,9 @@ namespace ContactModels {
     // An intact bond must still be within the contact distance next step, or it
     // would leave the neighbour list unseen: its bond would vanish uncounted.
     // vn > 0 is separation; twice this step's separation allows for acceleration.
+    // Also checked in setup passes, where velocities set by the script are known.
+    // A kinematic jump (fix move starting from rest) escapes it: compute
+    // bond/stats then reports the vanished bond.
     void check_step(const SurfacesCloseData & d, double gap, double vn, double dt)
     {
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;

@@ -138,3 +138,35 @@ def test_undamped_bonded_cluster_conserves_energy_1e7_steps(run_liggghts):
     run = run_liggghts(energy_script(0.0, steps=10000000, every=every))
     _, energy, _, _ = total_energy(run, every)
     assert np.max(np.abs(energy / energy[0] - 1)) < ENERGY_TOLERANCE
+
+
+@pytest.mark.parametrize("speed, moving_at_start, outcome", [
+    (100.0, True, "broken"), (600.0, True, "error"), (600.0, False, "warning")])
+def test_bond_is_never_lost_unseen_by_a_fast_separation(run_liggghts, speed, moving_at_start,
+                                                         outcome):
+    """A bonded pair (t_mu = 100 N, reach 1e-6 m; contact distance 5e-5 m past touch) pulled
+    apart by fix move at `speed`, dt = 1e-7 s. Invariant: the bond never vanishes silently.
+    At 100 m/s it is evaluated at a gap and counted as broken (intact + broken = formed).
+    At 600 m/s one step (6e-5 m) carries the pair past the contact distance: if it moves at
+    the start the bond model sees it coming and stops the run with an error; if fix move
+    jumps it from rest (a kinematic jump no check can predict), compute bond/stats warns
+    that the bond vanished."""
+    import bond_scenes as sc
+    script = sc.pair_script(sc.D * 0.999, 5, velocity=(speed, 0.0, 0.0))
+    if moving_at_start:
+        script = script.replace("fix mv a2 move", f"velocity a2 set {speed} 0 0\nfix mv a2 move")
+    run = run_liggghts(script, check=False)
+    if outcome == "error":
+        assert run.returncode != 0
+        message = run.error_message()
+        assert "could leave the contact distance" in message and "Reduce the time step" in message
+        return
+    assert run.returncode == 0
+    b = run.last_thermo()
+    if outcome == "broken":
+        assert b["bs[2]"][-1] == 1 and b["bs[1]"][-1] == 0
+        assert np.all(b["bs[1]"] + b["bs[2]"] + b["bs[3]"] == b["bs[6]"])
+        assert "WARNING" not in run.output
+    else:
+        assert b["bs[1]"][-1] + b["bs[2]"][-1] + b["bs[3]"][-1] == 0 and b["bs[6]"][-1] == 1
+        assert "compute bond/stats bs: at step 2 intact 0 + broken 0 = 0 (before: 1)" in run.output
