@@ -1,0 +1,60 @@
+"""3D core-box scene (input-scripts/corebox3d/in.corebox3d) with the paper's model, tiny
+(a 12 x 24 mm core of 2 mm spheres, S = 200): bonds form, the end walls carry the
+restrained axial swelling and let go once the core has shrunk back, the swollen core
+stays between them, and the particle and bond VTK files are written."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SCRIPTS = REPO / "input-scripts"
+sys.path.insert(0, str(REPO / "postprocess"))
+import liggghts_io  # noqa: E402
+
+COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
+           "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking",
+           "f_end_lo", "f_end_hi")
+
+
+def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
+    import liggghts_harness as harness
+    spec = tmp_path / "spec"
+    subprocess.run([sys.executable, str(SCRIPTS / "specimen" / "prepare_specimen.py"),
+                    "cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3",
+                    "--workdir", str(spec), "--liggghts", str(liggghts_bin)],
+                   check=True, capture_output=True)
+    work = tmp_path / "corebox3d"
+    shutil.copytree(SCRIPTS / "common", tmp_path / "common")
+    subprocess.run([sys.executable, str(SCRIPTS / "corebox3d" / "make_core_box_stl.py"),
+                    "--core-diameter", "0.012", "--core-length", "0.024", "--outdir", str(work)],
+                   check=True, capture_output=True)
+    shutil.copy(spec / "specimen.data", work / "specimen.data")
+    run = harness.run((SCRIPTS / "corebox3d" / "in.corebox3d").read_text(), work,
+                      binary=liggghts_bin,
+                      variables={"core_radius": 0.006, "core_length": 0.024, "speedup": 200,
+                                 "output_every": 500, "thermo_every": 5000})
+    atoms = run.last_thermo()["Atoms"]
+    assert atoms[0] == atoms[-1]
+    formed = int(next(l for l in run.output.splitlines() if l.startswith("form_bonds:")).split()[1])
+    assert formed > 100
+    rows = np.loadtxt(work / "counts.0.txt", comments="#", ndmin=2)
+    c = {name: rows[:, k] for k, name in enumerate(COLUMNS)}
+    assert c["bond_count"] + c["broken_tension"] + c["broken_shear"] == \
+        pytest.approx(np.full(len(rows), formed))
+    swelling = c["phase"] == 1
+    # restrained swelling pushes both end walls outward; shrunk back, the core lets go
+    assert c["f_end_lo"][swelling][1:].mean() > 1.0 and c["f_end_hi"][swelling][1:].mean() > 1.0
+    assert c["d_ratio"][np.argmin(np.abs(c["time"] * 200 - 1.0))] == pytest.approx(1.1)
+    assert abs(c["f_end_lo"][-1]) < 0.1 * c["f_end_lo"][swelling].max()
+    # at full swelling the core still fills the box between its end walls (later, at this
+    # S, fragments thrown off by the fast schedule may leave over the walls)
+    frames = {f["timestep"]: f for f in liggghts_io.read_dump(work / "dump.0.particles")}
+    swollen = frames[25000]
+    assert np.all(np.abs(swollen["z"]) + swollen["radius"] < 0.012 + 5e-6)
+    for kind in ("particles", "bonds"):
+        files = sorted(f for f in work.glob(f"{kind}_0_*.vtk") if "boundingBox" not in f.name)
+        assert files and "POINTS" in files[-1].read_text(errors="replace")[:400]
