@@ -4,6 +4,7 @@ before the first step, and without the check the same setting really blows up.
 Invariant: velocity Verlet on a linear spring is stable iff dt < 2*sqrt(m_eff/kn).
 """
 import math
+import re
 
 import numpy as np
 import pytest
@@ -69,7 +70,8 @@ def test_unstable_step_is_stopped_before_the_first_step(run_liggghts):
     message = run.error_message()
     assert "check/timestep/linear" in message and "critical step" in message
     assert "Reduce 'timestep'" in message
-    assert "nan" not in run.output.lower()
+    # a whole word: LIGGGHTS' random error tips can contain "bananas"
+    assert not re.search(r"\bnan\b", run.output, re.IGNORECASE)
 
 
 def test_same_unstable_step_without_the_check_really_gains_energy(run_liggghts):
