@@ -10,15 +10,17 @@ error the run stops with a non-zero exit at the first thermo output after the lo
 import re
 
 import numpy as np
+import pytest
 
 import lattice_scenes as ls
 
 DT = 1.6e-8  # 0.1 of the critical step
 
 
-def drifting_cluster(lost="ignore", steps=3000, post=""):
+def drifting_cluster(lost="ignore", steps=3000, post="", nprocs=1):
     """A bonded 3x3x3 lattice moving at 5 m/s towards the fixed boundary x = 0.01; its front
-    layer (9 atoms, 21 bonds) crosses it after ~1250 steps."""
+    layer (9 atoms, 21 bonds) crosses it after ~1250 steps. On 2 ranks the split plane y = 0
+    runs through the cluster (its rows sit at y = -1 mm, -0.1 um and 1 mm)."""
     script = ls.lattice_script(n=3, overlap=1e-7, t_mu=1e3, c_mu=1e3, steps=steps, dt=DT,
                                thermo=100)
     script = script.replace("create_atoms 1 region block",
@@ -27,6 +29,8 @@ def drifting_cluster(lost="ignore", steps=3000, post=""):
     script = script.replace("form_bonds\n", "form_bonds\nvelocity all set 5 0 0\n"
                             "fix sw all swell/shrink alpha_sw -0.001 T_sw 1 alpha_sh 0.001 T_sh 1\n")
     script = script.replace("lost error", f"lost {lost}")
+    if nprocs == 2:
+        script = script.replace("newton off\n", "newton off\nprocessors 1 2 1\n", 1)
     return script + post
 
 
@@ -35,8 +39,9 @@ def row_at(block, step):
     return {name: col[k] for name, col in block.items()}
 
 
-def test_atoms_leaving_a_fixed_boundary_are_reported_loudly(run_liggghts):
-    run = run_liggghts(drifting_cluster())
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_atoms_leaving_a_fixed_boundary_are_reported_loudly(run_liggghts, nprocs):
+    run = run_liggghts(drifting_cluster(nprocs=nprocs), nprocs=nprocs)
     b = run.last_thermo()
     formed = ls.bond_count(3)
     assert b["Atoms"][0] == 27 and b["Atoms"][-1] == 18
@@ -64,8 +69,10 @@ def test_atoms_leaving_a_fixed_boundary_are_reported_loudly(run_liggghts):
     assert step >= lost_step
 
 
-def test_lost_error_stops_the_run(run_liggghts):
-    run = run_liggghts(drifting_cluster(lost="error"), check=False)
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_lost_error_stops_the_run(run_liggghts, nprocs):
+    run = run_liggghts(drifting_cluster(lost="error", nprocs=nprocs), check=False,
+                       nprocs=nprocs)
     assert run.returncode != 0
     assert "Lost atoms: 27 at the previous thermo output, current 18" in run.error_message()
     assert run.last_thermo()["Step"][-1] < 3000
