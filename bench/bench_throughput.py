@@ -12,6 +12,12 @@ contact_distance_factor 1.01 for every contestant, so all see the same neighbour
     /usr/bin/python3 bench/bench_throughput.py laws    [--reps 3 --steps 2000]
     /usr/bin/python3 bench/bench_throughput.py mpi     [--reps 3 --steps 2000]
     /usr/bin/python3 bench/bench_throughput.py effects [--reps 3 --steps 2000]
+    /usr/bin/python3 bench/bench_throughput.py effects --callgrind [--steps 100]
+
+--callgrind (serial contestants only) counts instructions instead of timing: each scene runs
+under valgrind --tool=callgrind for --steps and for 2 x --steps steps, and the difference of
+the two totals over steps x atoms is the instruction count per particle-step of the time
+loop alone (start-up cancels). Counts do not depend on the machine's load.
 
 Contestants alternate within each repeat (A B C ... A B C ...); each ratio is taken between
 runs of the same repeat, and the median and min..max of those ratios are reported. Times are
@@ -19,6 +25,7 @@ LIGGGHTS' "Loop time". Results: bench/results/throughput_<mode>.json.
 """
 import argparse
 import json
+import os
 import platform
 import re
 import statistics
@@ -176,10 +183,32 @@ def alternate(contestants, reps, tmp, label):
             seconds, procs, steps, atoms = run_once(
                 c["text"], Path(tmp) / f"{label}_{name}_{rep}", c.get("binary"),
                 c.get("nprocs", 1), c.get("expect_bonds"))
-            runs[name].append({"seconds": seconds, "procs": procs, "steps": steps, "atoms": atoms})
+            runs[name].append({"seconds": seconds, "procs": procs, "steps": steps, "atoms": atoms,
+                               "load_average_1min": os.getloadavg()[0]})
             print(f"[{label}] rep {rep + 1}/{reps} {name:22s} {seconds:8.3f} s  "
                   f"{atoms * steps / seconds / procs:.3g} particle-steps/s/core", flush=True)
     return runs
+
+
+def callgrind_counts(contestants, dim, data, steps, tmp, maker):
+    """name -> instructions per particle-step of the time loop (see --callgrind)."""
+    wrapper = Path(tmp) / "callgrind_liggghts.sh"
+    wrapper.write_text("#!/bin/sh\nexec valgrind --tool=callgrind --callgrind-out-file=cg.out "
+                       f"{harness.OUR_BINARY} \"$@\"\n")
+    wrapper.chmod(0o755)
+    totals = {}
+    for name in contestants:
+        ir = []
+        for n in (steps, 2 * steps):
+            workdir = Path(tmp) / f"cg_{dim}_{name.strip('+').replace(' ', '_').replace('/', '_')}_{n}"
+            run = harness.run(maker(dim, data, n)[name]["text"], workdir, binary=wrapper)
+            atoms = int(LOOP.findall(run.output)[-1][3])
+            text = subprocess.run(["callgrind_annotate", str(workdir / "cg.out")], text=True,
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL).stdout
+            ir.append(int(re.search(r"([0-9,]+) \(100.0%\)\s+PROGRAM TOTALS", text).group(1).replace(",", "")))
+        totals[name] = (ir[1] - ir[0]) / (steps * atoms)
+        print(f"[{dim} callgrind] {name:36s} {totals[name]:8.0f} instructions per particle-step", flush=True)
+    return totals
 
 
 def summarize(runs, reference):
@@ -189,7 +218,8 @@ def summarize(runs, reference):
         med = statistics.median(r["seconds"] for r in rs)
         r0 = rs[0]
         out[name] = {
-            "seconds": [r["seconds"] for r in rs], "atoms": r0["atoms"], "steps": r0["steps"],
+            "seconds": [r["seconds"] for r in rs],
+            "load_average_1min": [r["load_average_1min"] for r in rs], "atoms": r0["atoms"], "steps": r0["steps"],
             "procs": r0["procs"],
             "particle_steps_per_s_per_core": r0["atoms"] * r0["steps"] / med / r0["procs"],
             f"time_ratio_to_{reference}": {"median": statistics.median(ratios),
@@ -259,6 +289,7 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--dims", default="2d,3d")
     ap.add_argument("--specimens", default="/tmp/slaking_bench_specimens")
+    ap.add_argument("--callgrind", action="store_true", help="count instructions (laws, effects)")
     args = ap.parse_args()
     record = {"benchmark": f"bench_throughput.py {args.mode}", "machine": platform.node(),
               "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -277,17 +308,30 @@ def main():
                 contestants = {
                     "stock_1rank": {"text": scene(dim, data, args.steps)},
                     "stock_2ranks": {"text": scene(dim, data, args.steps, procs=px), "nprocs": 2},
-                    "slaking_1rank": {"text": slaking(), "expect_bonds": "intact"},
-                    "slaking_2ranks": {"text": slaking(procs=px), "nprocs": 2, "expect_bonds": "intact"},
-                    "slaking_half_1rank": {"text": slaking(half=True), "expect_bonds": "intact"},
+                    # swelling breaks some of the bonds: no intact-count check here
+                    "slaking_1rank": {"text": slaking()},
+                    "slaking_2ranks": {"text": slaking(procs=px), "nprocs": 2},
+                    "slaking_half_1rank": {"text": slaking(half=True)},
                 }
                 reference = "slaking_1rank"
+            if args.callgrind:
+                maker = laws if args.mode == "laws" else effects
+                serial = [n for n, c in contestants.items() if c.get("binary") is None]
+                ir = callgrind_counts(serial, dim, data, args.steps, tmp, maker)
+                record["results"][dim] = {"specimen": str(data), "instructions_per_particle_step": ir,
+                                          f"ratio_to_{reference}": {n: v / ir[reference] for n, v in ir.items()}}
+                print(f"\n### {dim}: instructions per particle-step (callgrind)\n")
+                print(f"| contestant | instructions per particle-step | ratio to {reference} |\n| --- | --- | --- |")
+                for n, v in ir.items():
+                    print(f"| {n} | {v:.0f} | {v / ir[reference]:.3f} |")
+                continue
             runs = alternate(contestants, args.reps, tmp, dim)
             summary = summarize(runs, reference)
             record["results"][dim] = {"specimen": str(data), "reference": reference, "contestants": summary}
             print(f"\n### {dim}\n")
             print_table(summary, reference)
-    out = REPO / "bench" / "results" / f"throughput_{args.mode}.json"
+    suffix = "_callgrind" if args.callgrind else ""
+    out = REPO / "bench" / "results" / f"throughput_{args.mode}{suffix}.json"
     out.write_text(json.dumps(record, indent=2) + "\n")
     print(f"\nwritten to {out}")
 
