@@ -148,7 +148,8 @@ def scene(dim, data, steps, model="stock", bonds="none", size_change="none", gra
         lines.append(f"fix sw all swell/shrink alpha_sw -0.01 T_sw {t_total!r} alpha_sh 0.01 "
                      f"T_sh {t_total!r}")
     elif size_change == "idle":
-        lines += ["fix sw all swell/shrink alpha_sw -0.001 T_sw 5e-6 alpha_sh 0.001 T_sh 5e-6",
+        # a 20-step schedule, over before the timed run, too small (1e-9) to move anything
+        lines += ["fix sw all swell/shrink alpha_sw -1e-9 T_sw 5e-6 alpha_sh 1e-9 T_sh 5e-6",
                   "run 20"]
     elif size_change == "adapt":
         lines += ["fix d_ini all store/state 0 radius",
@@ -290,6 +291,7 @@ def main():
     ap.add_argument("--dims", default="2d,3d")
     ap.add_argument("--specimens", default="/tmp/slaking_bench_specimens")
     ap.add_argument("--callgrind", action="store_true", help="count instructions (laws, effects)")
+    ap.add_argument("--only", default=None, help="comma-separated contestants (with the reference)")
     args = ap.parse_args()
     record = {"benchmark": f"bench_throughput.py {args.mode}", "machine": platform.node(),
               "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -314,6 +316,9 @@ def main():
                     "slaking_half_1rank": {"text": slaking(half=True)},
                 }
                 reference = "slaking_1rank"
+            if args.only:
+                keep = set(args.only.split(",")) | {reference}
+                contestants = {n: c for n, c in contestants.items() if n in keep}
             if args.callgrind:
                 maker = laws if args.mode == "laws" else effects
                 serial = [n for n, c in contestants.items() if c.get("binary") is None]
