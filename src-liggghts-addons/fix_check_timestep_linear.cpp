@@ -175,7 +175,7 @@ void FixCheckTimestepLinear::check()
   char msg[512];
   if (timestep_fraction > error_fraction) {
     snprintf(msg, sizeof(msg),
-             "time step %g is %.3g x the critical step %g = 2*sqrt(m_eff/kn) "
+             "time step %g is %.4g x the critical step %g = 2*sqrt(m_eff/kn) "
              "(m_eff %g, kn %g) at step " BIGINT_FORMAT ", above error_fraction %g: "
              "the integration is unstable. Reduce 'timestep' below %g",
              update->dt, timestep_fraction, critical_timestep, min_reduced_mass,
@@ -185,7 +185,7 @@ void FixCheckTimestepLinear::check()
   }
   if (timestep_fraction > warn_fraction && !warned) {
     snprintf(msg, sizeof(msg),
-             "Fix check/timestep/linear: time step %g is %.3g x the critical step %g "
+             "Fix check/timestep/linear: time step %g is %.4g x the critical step %g "
              "(above warn_fraction %g) at step " BIGINT_FORMAT,
              update->dt, timestep_fraction, critical_timestep, warn_fraction, update->ntimestep);
     error->warning(FLERR, msg);
