@@ -33,6 +33,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <vector>
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -63,6 +64,10 @@ namespace ContactModels {
   template<>
   class CohesionModel<COHESION_BOND_LINEAR> : public CohesionModelBase {
 
+    // smallest reach registered for the contact distance, in units of the
+    // smallest radius: room for one step's separation of a bond about to break
+    static constexpr double MIN_REACH_MARGIN = 0.05;
+
     // history slots, in this order
     enum { SLOT_STATE = 0, SLOT_REF_OVERLAP, SLOT_SHEAR, SLOT_NORMAL_FORCE = SLOT_SHEAR + 3,
            SLOT_TENSILE_CAPACITY, N_SLOTS };
@@ -75,7 +80,7 @@ namespace ContactModels {
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
       absolute_damping(false), tangential_damping(true),
       fix_events(NULL), fix_phase(NULL),
-      request(&SlakingBond::formation_request(lmp))
+      request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
@@ -146,6 +151,8 @@ namespace ContactModels {
       }
 
       const int ntypes = atom->ntypes;
+      ntypes_1 = ntypes + 1;
+      tensile_reach.assign(ntypes_1*ntypes_1, 0.);
       double max_reach = 0.;  // largest gap an intact bond can open before it breaks
       for (int a = 1; a <= ntypes; a++)
         for (int b = 1; b <= ntypes; b++) {
@@ -157,17 +164,24 @@ namespace ContactModels {
                      "but a bond needs kn > 0", k_n[a][b], a, b);
             error->all(FLERR, msg);
           }
-          max_reach = std::max(max_reach, gap_tolerance + tensile_strength[a][b]*force->nktv2p/k_n[a][b]);
+          tensile_reach[a*ntypes_1 + b] = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
+          max_reach = std::max(max_reach, gap_tolerance + tensile_reach[a*ntypes_1 + b]);
         }
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
       // factor 2 leaves room for particles shrinking during a run. Bonds check
-      // it again every step (check_reach).
+      // it again every step (check_reach). A reach beyond half the smallest
+      // radius (huge t_mu/kn) is not registered: it would blow the neighbour
+      // cutoff up to the box size; such bonds check their actual gap instead.
+      // A tiny reach (t_mu -> 0) gets a margin: a pair that jumps from overlap
+      // past the covered gap in one step is never seen at a gap, so its bond
+      // would vanish without being counted as broken (check_step guards it).
       double rmin_local = 1e300, rmin = 1e300;
       for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
       MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
       if (rmin < 1e300 && rmin > 0.)
-        neighbor->register_contact_dist_factor(1. + 2.*max_reach/(2.*rmin));
+        neighbor->register_contact_dist_factor(
+            1. + 2.*std::max(std::min(max_reach, 0.5*rmin), MIN_REACH_MARGIN*rmin)/(2.*rmin));
 
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
@@ -229,13 +243,11 @@ namespace ContactModels {
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, kn, p.tensile_strength);
+      check_reach(sidata, hist, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
       sidata.Fn += fn_reference;
-      double F[3] = { fn_reference*en[0], fn_reference*en[1], fn_reference*en[2] };
-
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // shear break in compression (a tension break needs a gap): Fn stays,
         // the stock spring takes the capped shear from the next increment on
@@ -244,10 +256,12 @@ namespace ContactModels {
         tangential_shear[1] -= sidata.vtr2*dt;
         tangential_shear[2] -= sidata.vtr3*dt;
         record_break(sidata, hist, v.state);
-        apply(sidata, F, i_forces, j_forces);
+        const double no_shear[3] = { 0., 0., 0. };
+        apply(sidata, fn_reference, no_shear, i_forces, j_forces);
         return;
       }
 
+      if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
         // stock spring: its own increment of this step brings it to exactly 0
@@ -257,10 +271,10 @@ namespace ContactModels {
       }
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
-      const double scale = update_history ? 1. : v.shear_scale;
-      for (int k = 0; k < 3; k++) F[k] -= kt*scale*shear[k];
+      const double scale = update_history ? -kt : -kt*v.shear_scale;
+      const double ft[3] = { scale*shear[0], scale*shear[1], scale*shear[2] };
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-      apply(sidata, F, i_forces, j_forces);
+      apply(sidata, fn_reference, ft, i_forces, j_forces);
     }
 
     // an intact bond at a gap, or an unbonded pair while form_bonds runs
@@ -310,7 +324,7 @@ namespace ContactModels {
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, kn, p.tensile_strength);
+      check_reach(scdata, hist, -deltan);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -319,6 +333,7 @@ namespace ContactModels {
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
         return;
       }
+      if (scdata.computeflag) check_step(scdata, -deltan, vn, dt);
       if (update_history)
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
       const double scale = update_history ? 1. : v.shear_scale;
@@ -331,17 +346,17 @@ namespace ContactModels {
       if (!tangential_damping) gt = 0.;
 
       const double fn = fn_elastic - gn*vn;
-      double F[3];
-      for (int k = 0; k < 3; k++) F[k] = fn*en[k] - kt*scale*shear[k] - gt*vtr[k];
+      double ft[3];
+      for (int k = 0; k < 3; k++) ft[k] = -kt*scale*shear[k] - gt*vtr[k];
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
 
-      // tangential part makes the torques, about the contact point
-      const double ft[3] = { F[0] - fn*en[0], F[1] - fn*en[1], F[2] - fn*en[2] };
+      // the tangential part makes the torques, about the contact point
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
       for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += F[k];
-        j_forces.delta_F[k] -= F[k];
+        const double f = fn*en[k] + ft[k];
+        i_forces.delta_F[k] += f;
+        j_forces.delta_F[k] -= f;
         i_forces.delta_torque[k] -= cri*tor[k];
         j_forces.delta_torque[k] -= crj*tor[k];
       }
@@ -363,6 +378,8 @@ namespace ContactModels {
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
     SlakingBond::FormationRequest *request;  // stable: map elements never move
+    std::vector<double> tensile_reach;  // t_mu/kn per type pair, (ntypes+1)^2
+    int ntypes_1;
 
     SlakingBond::EnvelopeParams params(int itype, int jtype) const
     {
@@ -441,13 +458,27 @@ namespace ContactModels {
       }
     }
 
-    // An intact bond must stay within the contact distance until it breaks.
-    void check_reach(const SurfacesCloseData & d, const double *hist, double kn, double t_mu)
+    // An intact bond must stay within the contact distance until it breaks,
+    // or its history (the bond) would vanish uncounted. A bond that can open
+    // more than half the radius sum (huge t_mu/kn, not registered in full) is
+    // fine while its actual gap stays below half the covered distance: a pair
+    // moves far less than that in one step.
+    void check_reach(const SurfacesCloseData & d, const double *hist, double gap)
     {
-      const double reach = -hist[SLOT_REF_OVERLAP] + t_mu/kn;
+      const double reach = -hist[SLOT_REF_OVERLAP] + tensile_reach[d.itype*ntypes_1 + d.jtype];
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
+      if (reach > 0.5*d.radsum) {
+        if (gap < 0.5*covered) return;
+        snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and "
+                 "%d has opened a gap of %g m, half of the %g m the contact distance factor %g "
+                 "covers for these radii; it would break only at a gap of %g m (reference gap + "
+                 "t_mu/kn). Set 'neigh_modify contact_distance_factor %g' (or larger), or lower "
+                 "bondTensileStrength.", atom->tag[d.i], atom->tag[d.j], gap, covered,
+                 neighbor->contactDistanceFactor, reach, 1. + 4.*gap/d.radsum);
+        error->one(FLERR, msg);
+      }
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
                "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
                "distance factor %g covers only %g m for these radii. Set 'neigh_modify "
@@ -457,16 +488,37 @@ namespace ContactModels {
       error->one(FLERR, msg);
     }
 
-    void apply(SurfacesIntersectData & sidata, const double *F, ForceData & i_forces, ForceData & j_forces)
+    // An intact bond must still be within the contact distance next step, or it
+    // would leave the neighbour list unseen: its bond would vanish uncounted.
+    // vn > 0 is separation; twice this step's separation allows for acceleration.
+    // Also checked in setup passes, where velocities set by the script are known.
+    // A kinematic jump (fix move starting from rest) escapes it: compute
+    // bond/stats then reports the vanished bond.
+    void check_step(const SurfacesCloseData & d, double gap, double vn, double dt)
+    {
+      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
+      const double next_gap = gap + 2.*std::max(vn, 0.)*dt;
+      if (next_gap < covered) return;
+      char msg[512];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and %d "
+               "(gap %g m) separates by %g m per step and could leave the contact distance "
+               "(%g m, contact distance factor %g) before it is evaluated again, losing the "
+               "bond uncounted. Reduce the time step or set 'neigh_modify "
+               "contact_distance_factor %g' (or larger).", atom->tag[d.i], atom->tag[d.j],
+               gap, vn*dt, covered, neighbor->contactDistanceFactor, 1. + 2.*next_gap/d.radsum);
+      error->one(FLERR, msg);
+    }
+
+    // fn along the normal (no lever arm), ft in the tangent plane (makes the torques)
+    void apply(SurfacesIntersectData & sidata, double fn, const double *ft,
+               ForceData & i_forces, ForceData & j_forces)
     {
       const double * const en = sidata.en;
-      // the normal part has no lever arm; the tangential part makes the torques
-      const double fnorm = F[0]*en[0] + F[1]*en[1] + F[2]*en[2];
-      const double ft[3] = { F[0] - fnorm*en[0], F[1] - fnorm*en[1], F[2] - fnorm*en[2] };
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
       for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += F[k];
-        j_forces.delta_F[k] -= F[k];
+        const double f = fn*en[k] + ft[k];
+        i_forces.delta_F[k] += f;
+        j_forces.delta_F[k] -= f;
         i_forces.delta_torque[k] -= sidata.cri*tor[k];
         j_forces.delta_torque[k] -= sidata.crj*tor[k];
       }

@@ -61,8 +61,15 @@ FixCheckTimestepLinear::FixCheckTimestepLinear(LAMMPS *lmp, int narg, char **arg
       snprintf(msg, sizeof(msg), "keyword '%s' needs a value", arg[iarg]);
       error->fix_error(FLERR, this, msg);
     }
-    if (strcmp(arg[iarg], "every") == 0)
-      nevery = static_cast<int>(parse_in_range(error, this, "every", arg[iarg+1], 1, 1e9));
+    if (strcmp(arg[iarg], "every") == 0) {
+      const double every = parse_in_range(error, this, "every", arg[iarg+1], 1, 1e9);
+      if (every != std::floor(every)) {
+        char msg[128];
+        snprintf(msg, sizeof(msg), "'every %s': expected an integer >= 1", arg[iarg+1]);
+        error->fix_error(FLERR, this, msg);
+      }
+      nevery = static_cast<int>(every);
+    }
     else if (strcmp(arg[iarg], "warn_fraction") == 0)
       warn_fraction = parse_in_range(error, this, "warn_fraction", arg[iarg+1], 1e-12, huge);
     else if (strcmp(arg[iarg], "error_fraction") == 0)
@@ -168,7 +175,7 @@ void FixCheckTimestepLinear::check()
   char msg[512];
   if (timestep_fraction > error_fraction) {
     snprintf(msg, sizeof(msg),
-             "time step %g is %.3g x the critical step %g = 2*sqrt(m_eff/kn) "
+             "time step %g is %.4g x the critical step %g = 2*sqrt(m_eff/kn) "
              "(m_eff %g, kn %g) at step " BIGINT_FORMAT ", above error_fraction %g: "
              "the integration is unstable. Reduce 'timestep' below %g",
              update->dt, timestep_fraction, critical_timestep, min_reduced_mass,
@@ -178,7 +185,7 @@ void FixCheckTimestepLinear::check()
   }
   if (timestep_fraction > warn_fraction && !warned) {
     snprintf(msg, sizeof(msg),
-             "Fix check/timestep/linear: time step %g is %.3g x the critical step %g "
+             "Fix check/timestep/linear: time step %g is %.4g x the critical step %g "
              "(above warn_fraction %g) at step " BIGINT_FORMAT,
              update->dt, timestep_fraction, critical_timestep, warn_fraction, update->ntimestep);
     error->warning(FLERR, msg);
