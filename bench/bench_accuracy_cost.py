@@ -50,7 +50,8 @@ def run_case(workdir, specimen, settings):
     if out.returncode:
         raise SystemExit(f"{workdir}: exit {out.returncode}\n{out.stdout[-3000:]}")
     loop = sum(float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out.stdout))
-    steps = int(re.findall(r"for (\d+) steps with (\d+) atoms", out.stdout)[-1][0])
+    # the case runs in checkpoint chunks (run_with_checkpoints.in): add them up
+    steps = sum(int(n) for n, _ in re.findall(r"for (\d+) steps with (\d+) atoms", out.stdout))
     atoms = int(re.findall(r"for (\d+) steps with (\d+) atoms", out.stdout)[-1][1])
     subprocess.run([sys.executable, str(REPO / "postprocess/slaking2d.py"), ".", "--speedup",
                     str(settings["speedup"]), "--dt", str(settings["dt"])], cwd=workdir,
@@ -71,7 +72,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=float, default=0.02, help="specimen width = height, m")
     ap.add_argument("--workdir", default="/tmp/acc")
+    ap.add_argument("--replot", action="store_true", help="plot and tabulate the recorded JSON only")
     a = ap.parse_args()
+    out = REPO / "bench" / "results" / "accuracy_cost.json"
+    if a.replot:
+        record = json.loads(out.read_text())
+        report(record["runs"], record["size_m"])
+        return
     work = Path(a.workdir)
     work.mkdir(parents=True, exist_ok=True)
     common = work / "common"
@@ -90,13 +97,25 @@ def main():
             name = f"{knob}={v}"
             runs[name] = run_case(work / name, spec, {**REFERENCE, knob: v})
             print(name, runs[name], flush=True)
+    out.write_text(json.dumps({"size_m": a.size, "reference": REFERENCE, "runs": runs}, indent=2) + "\n")
+    report(runs, a.size)
+
+
+# serial throughput of this scene's model (paper's law + swelling + floor + gravity, 2D) on
+# this machine when a core is free: bench/results/throughput_mpi.json, slaking_1rank
+SERIAL_RATE = 5.3e6  # particle-steps per second per core
+
+
+def report(runs, size):
+    """Errors against the reference; cost = particle-steps (the loop times of this shared
+    machine scatter by 4x between runs of the same cost), converted at SERIAL_RATE."""
     ref = runs["reference"]
     obs = ["intact_fraction", "broken_swelling_fraction", "broken_shrinking_fraction", "area_change"]
     for r in runs.values():
         r["error"] = {o: (r[o] - ref[o]) if r[o] is not None and ref[o] is not None else None for o in obs}
-        r["cost_ratio"] = r["loop_s"] / ref["loop_s"]
-    out = REPO / "bench" / "results" / "accuracy_cost.json"
-    out.write_text(json.dumps({"size_m": a.size, "reference": REFERENCE, "runs": runs}, indent=2) + "\n")
+        r["particle_steps"] = r["steps"] * r["atoms"]
+        r["core_seconds_at_serial_rate"] = r["particle_steps"] / SERIAL_RATE
+        r["cost_ratio"] = r["particle_steps"] / (ref["steps"] * ref["atoms"])
 
     import matplotlib
     matplotlib.use("Agg")
@@ -105,24 +124,28 @@ def main():
     for ax, o, label in ((axes[0], "intact_fraction", "error in final intact-bond fraction"),
                          (axes[1], "area_change", "error in final area change")):
         for knob in KNOBS:
-            pts = [(r["loop_s"], abs(r["error"][o])) for n, r in runs.items()
+            pts = [(r["core_seconds_at_serial_rate"], abs(r["error"][o])) for n, r in runs.items()
                    if n.startswith(knob + "=") and r["error"][o] is not None]
             if pts:
                 ax.plot(*zip(*pts), "o-", label=knob)
-        ax.axvline(ref["loop_s"], color="k", ls=":", label="reference cost")
+        ax.axvline(ref["core_seconds_at_serial_rate"], color="k", ls=":", label="reference cost")
         ax.set_xscale("log")
-        ax.set_xlabel("loop time (s, 1 core)")
+        ax.set_xlabel(f"cost: core-seconds at {SERIAL_RATE:.2g} particle-steps/s")
         ax.set_ylabel("|" + label + "|")
         ax.legend(fontsize=8)
-    fig.suptitle(f"2D slaking, {a.size * 1e3:.0f} x {a.size * 1e3:.0f} mm, {ref['atoms']} disks: "
+    fig.suptitle(f"2D slaking, {size * 1e3:.0f} x {size * 1e3:.0f} mm, {ref['atoms']} disks: "
                  f"reference S={REFERENCE['speedup']}, dt={REFERENCE['dt']}")
     fig.tight_layout()
     fig.savefig(REPO / "bench" / "results" / "accuracy_cost.png", dpi=110)
-    print("| run | loop s | cost / ref | intact fraction | err | broken swelling | broken shrinking | area change |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    out = REPO / "bench" / "results" / "accuracy_cost.json"
+    record = json.loads(out.read_text())
+    record["runs"] = runs
+    out.write_text(json.dumps(record, indent=2) + "\n")
+    print("| run | steps | loop s (shared machine) | cost / ref | intact fraction | err | broken swelling | broken shrinking | area change |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for n, r in runs.items():
         ac = "n/a" if r["area_change"] is None else f"{r['area_change']:.4f}"
-        print(f"| {n} | {r['loop_s']:.1f} | {r['cost_ratio']:.2f} | {r['intact_fraction']:.4f} | "
+        print(f"| {n} | {r['steps']} | {r['loop_s']:.1f} | {r['cost_ratio']:.2f} | {r['intact_fraction']:.4f} | "
               f"{r['error']['intact_fraction']:+.4f} | {r['broken_swelling_fraction']:.4f} | "
               f"{r['broken_shrinking_fraction']:.4f} | {ac} |")
 
