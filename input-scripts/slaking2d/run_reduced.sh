@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The reduced 2D slaking variant (paper Sec. 4): the paper's full 100 x 100 mm specimen
+# with the wet-dry schedule sped up S times, one run per t_mu, on 2 MPI ranks, then the
+# pictures and results.json of every run and one bond-count figure of all of them.
+#
+#   bash run_reduced.sh                       # S = 100, ramp 0.5 s, t_mu = 10 50 100 500
+#   SPEEDUP=200 RAMP=0 T_MUS="50" OUT=results_s200_noramp bash run_reduced.sh
+#
+# Environment: SPEEDUP (S, default 100), RAMP (rate ramp at phase ends, paper seconds,
+# default 0.5; 0 is the paper's abrupt schedule), T_MUS (bond tensile strengths, N),
+# OUT (output folder, default results_reduced), NP (MPI ranks, default 2),
+# LIGGGHTS (binary, default ../../build/liggghts), SIZE (specimen width = height, m,
+# default 0.1, the paper's; smaller only for tests), CACHE (specimen folder, default
+# specimen_cache).
+# The specimen (seed 1; 10,531 disks at 0.1 m) is prepared once into CACHE and reused.
+# Writes OUT/t_mu_<T>/ (results.json, snapshot_t*.png, enlarged_final.png, bonds.png,
+# counts and logs), OUT/bonds_all.png and OUT/results.json (all runs, with wall times).
+# Large files (dumps, restarts) stay in the run folders; .gitignore keeps them out of git.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+speedup=${SPEEDUP:-100}
+ramp=${RAMP:-0.5}
+t_mus=${T_MUS:-"10 50 100 500"}
+out=${OUT:-results_reduced}
+case $out in /*) ;; *) out=$here/$out ;; esac
+np=${NP:-2}
+liggghts=${LIGGGHTS:-$repo/build/liggghts}
+py=/usr/bin/python3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+
+size=${SIZE:-0.1}
+cache=${CACHE:-$here/specimen_cache}
+if [ ! -f "$cache/specimen.data" ]; then
+  echo "reduced: preparing the $size m square specimen (seed 1) into $cache"
+  start=$(date +%s)
+  $py "$repo/input-scripts/specimen/prepare_specimen.py" rect2d --width "$size" --height "$size" \
+    --seed 1 --workdir "$cache" --liggghts "$liggghts" > "$cache.log" 2>&1
+  echo "reduced: specimen ready in $(( $(date +%s) - start )) s"
+fi
+
+mkdir -p "$out"
+# the scene includes ../common/*.in relative to where it runs
+ln -sfn "$repo/input-scripts/common" "$out/common"
+runs=() labels=() walls=()
+for t_mu in $t_mus; do
+  run=$out/t_mu_$t_mu
+  mkdir -p "$run"
+  cp "$here/in.slaking2d" "$cache/specimen.data" "$run/"
+  echo "reduced: t_mu = $t_mu N, S = $speedup, ramp $ramp s, $np ranks"
+  start=$(date +%s)
+  (cd "$run" && mpirun -np "$np" "$liggghts" -in in.slaking2d -echo none -log log.liggghts \
+     -var t_mu "$t_mu" -var speedup "$speedup" -var ramp "$ramp" -var thermo_every 20000 \
+     -var contact_file ../common/contact_bond.in -var swell_file ../common/swell_fix.in \
+     > stdout.txt 2>&1) || { echo "reduced: run failed, see $run/stdout.txt" >&2; exit 1; }
+  wall=$(( $(date +%s) - start ))
+  echo "reduced: t_mu = $t_mu done in $wall s wall"
+  $py "$repo/postprocess/slaking2d.py" "$run" --speedup "$speedup" > "$run/postprocess.log"
+  runs+=("$run") labels+=(--label "t_mu = $t_mu N") walls+=("$t_mu:$wall")
+done
+$py "$repo/postprocess/slaking2d.py" --compare "${runs[@]}" "${labels[@]}" \
+  --speedup "$speedup" --png "$out/bonds_all.png" > "$out/compare.log"
+$py - "$out" "$speedup" "$ramp" "${walls[@]}" <<'PY'
+import json, os, sys
+out, speedup, ramp, walls = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4:]
+combined = {"speedup": speedup, "ramp_s": ramp, "runs": {}}
+for item in walls:
+    t_mu, wall = item.split(":")
+    with open(os.path.join(out, f"t_mu_{t_mu}", "results.json")) as f:
+        res = json.load(f)
+    res["wall_time_s"] = int(wall)
+    combined["runs"][t_mu] = res
+path = os.path.join(out, "results.json")
+old = {}
+if os.path.exists(path):  # runs of other t_mu from an earlier call stay
+    with open(path) as f:
+        old = json.load(f)
+    if old.get("speedup") == speedup and old.get("ramp_s") == ramp:
+        old["runs"].update(combined["runs"])
+        combined = old
+with open(path, "w") as f:
+    json.dump(combined, f, indent=1)
+print("reduced: wrote", path)
+PY
