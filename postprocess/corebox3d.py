@@ -1,0 +1,268 @@
+#!/usr/bin/python3
+"""Pictures and figures of a 3D core-box run (input-scripts/corebox3d, paper Sec. 5, Fig. 9).
+
+    /usr/bin/python3 corebox3d.py RUN_DIR --core-radius 0.01 --core-length 0.1 \
+        [--run-tag 0] [--axial-bins 10] [--sectors 12] [--results results.json]
+
+Reads from RUN_DIR: dump.<tag>.particles (first frame = initial state, last = final),
+bonds_<tag>_<step>.vtk (first and last step) and counts.<tag>.txt. Writes there:
+- corebox_states.png: initial and final state side by side (side and top views,
+  coloured by displacement), like Fig. 9, plus the unrolled lateral surface with its
+  broken bonds;
+- corebox_profile.png: lateral displacement against axial position;
+- results.json (or --results): the profile, the end-to-middle ratios, and the broken
+  bonds on the lateral surface with the linear-crack measure.
+
+The core's axis is z, centred at 0 (x = y = 0), as ../input-scripts/corebox3d makes it.
+Broken bonds are the bonds intact in the first bond dump that are not intact in the last
+one: a pair whose bond broke and then separated is no longer listed at all, so it is
+counted by its absence. A broken bond lies on the lateral surface if the midpoint of its
+two spheres, in the initial state, is within one mean diameter of the core's surface.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+import numpy as np
+
+from liggghts_io import read_dump
+from results import write_results
+
+INTACT = 1
+
+
+def read_bonds_vtk(path) -> dict:
+    """Pairs of a dump local/gran/vtk file: {id1, id2, bond_state}, one entry per pair."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+    reader = vtk.vtkPolyDataReader()
+    reader.SetFileName(str(path))
+    reader.ReadAllFieldsOn()
+    reader.Update()
+    data = reader.GetOutput().GetCellData()
+    arrays = {data.GetArrayName(i): vtk_to_numpy(data.GetArray(i))
+              for i in range(data.GetNumberOfArrays())}
+    if "id1" not in arrays or "history" not in arrays:
+        raise ValueError(f"{path}: needs id1, id2 and history (compute pair/gran/local id "
+                         f"history); has {sorted(arrays)}")
+    history = arrays["history"].reshape(len(arrays["id1"]), -1)
+    # cohesion bond/linear registers bond_state as the first history value
+    return {"id1": arrays["id1"].astype(int), "id2": arrays["id2"].astype(int),
+            "bond_state": history[:, 0].round().astype(int)}
+
+
+def bond_files(run_dir, tag) -> list:
+    pattern = re.compile(rf"bonds_{re.escape(str(tag))}_(\d+)\.vtk$")
+    found = [(int(m.group(1)), f) for f in Path(run_dir).glob(f"bonds_{tag}_*.vtk")
+             if (m := pattern.search(f.name))]
+    if len(found) < 2:
+        raise FileNotFoundError(f"{run_dir}: needs at least two bonds_{tag}_<step>.vtk files")
+    return [f for _, f in sorted(found)]
+
+
+def pair_keys(bonds, mask) -> set:
+    a, b = bonds["id1"][mask], bonds["id2"][mask]
+    return set(zip(np.minimum(a, b).tolist(), np.maximum(a, b).tolist()))
+
+
+def broken_bonds(first, last) -> np.ndarray:
+    """(n, 2) id pairs intact in `first` and not intact in `last` (or no longer listed)."""
+    before = pair_keys(first, first["bond_state"] == INTACT)
+    still = pair_keys(last, last["bond_state"] == INTACT)
+    return np.array(sorted(before - still), dtype=int).reshape(-1, 2)
+
+
+def positions(frame) -> dict:
+    return {"id": frame["id"].astype(int),
+            "x": np.column_stack([frame["x"], frame["y"], frame["z"]]),
+            "radius": frame["radius"]}
+
+
+def axial_profile(initial, final, core_length, n_bins, surface):
+    """Mean lateral (x, y) displacement per bin of initial z, for all and surface spheres."""
+    lateral = np.hypot(*(final["x"][:, :2] - initial["x"][:, :2]).T)
+    edges = np.linspace(-core_length / 2, core_length / 2, n_bins + 1)
+    k = np.clip(np.digitize(initial["x"][:, 2], edges) - 1, 0, n_bins - 1)
+    mean_all = np.array([lateral[k == i].mean() if np.any(k == i) else np.nan
+                         for i in range(n_bins)])
+    mean_surface = np.array([lateral[(k == i) & surface].mean()
+                             if np.any((k == i) & surface) else np.nan for i in range(n_bins)])
+    return edges, mean_all, mean_surface, lateral
+
+
+def end_measures(profile) -> dict:
+    """How much more the ends move than the middle half of the core."""
+    n = len(profile)
+    middle = float(np.nanmedian(profile[n // 4: n - n // 4]))
+    lo, hi = float(profile[0]), float(profile[-1])
+    return {"end_lo_over_middle": lo / middle if middle > 0 else None,
+            "end_hi_over_middle": hi / middle if middle > 0 else None,
+            "end_hi_over_end_lo": hi / lo if lo > 0 else None}
+
+
+def surface_cracks(midpoints, core_length, n_bins, n_sectors) -> dict:
+    """Broken surface bonds per (azimuthal sector, axial bin) and the linear-crack measure.
+
+    A linear crack along the axis shows as two adjacent sectors (a strip of 2/n_sectors
+    of the circumference) that hold at least twice their uniform share of the broken
+    surface bonds and have broken bonds in at least 70 % of the axial bins.
+    """
+    theta = np.mod(np.arctan2(midpoints[:, 1], midpoints[:, 0]), 2 * np.pi)
+    sector = np.minimum((theta / (2 * np.pi) * n_sectors).astype(int), n_sectors - 1)
+    z_edges = np.linspace(-core_length / 2, core_length / 2, n_bins + 1)
+    zbin = np.clip(np.digitize(midpoints[:, 2], z_edges) - 1, 0, n_bins - 1)
+    grid = np.zeros((n_sectors, n_bins), dtype=int)
+    np.add.at(grid, (sector, zbin), 1)
+    total = int(grid.sum())
+    strips = grid + np.roll(grid, -1, axis=0)        # sectors s and s+1
+    best = int(np.argmax(strips.sum(axis=1))) if total else 0
+    share = float(strips[best].sum() / total) if total else 0.0
+    coverage = float(np.mean(strips[best] > 0)) if total else 0.0
+    return {"broken_surface_bonds": total,
+            "per_sector": grid.sum(axis=1).tolist(),
+            "per_axial_bin": grid.sum(axis=0).tolist(),
+            "strip_start_deg": 360.0 * best / n_sectors,
+            "strip_share": share,
+            "strip_uniform_share": 2.0 / n_sectors,
+            "strip_axial_coverage": coverage,
+            "linear_crack_along_axis": bool(total and share >= 2 * 2.0 / n_sectors
+                                            and coverage >= 0.7)}
+
+
+def _scatter(ax, pts, radius, colour, plane, depth, vmax, cmap="viridis"):
+    """Spheres projected on `plane` (two axes), drawn far to near along `depth`."""
+    order = np.argsort(pts[:, depth])
+    ax.set_aspect("equal")
+    fig = ax.figure
+    fig.canvas.draw()
+    # marker size from the data scale: points per metre along the horizontal axis
+    x0, x1 = ax.get_xlim()
+    width_pt = ax.get_window_extent().width * 72 / fig.dpi
+    per_m = width_pt / (x1 - x0)
+    return ax.scatter(pts[order, plane[0]], pts[order, plane[1]],
+                      s=(2 * radius[order] * per_m) ** 2, c=colour[order], cmap=cmap,
+                      vmin=0, vmax=vmax, edgecolors="k", linewidths=0.1)
+
+
+def plot_states(initial, final, displacement, core_radius, core_length, broken_mid,
+                crack, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(3, 2, figsize=(12, 7.5),
+                             gridspec_kw={"height_ratios": [1, 1, 1.1]})
+    vmax = float(np.percentile(displacement, 99)) or 1e-12
+    margin = 0.6 * core_radius
+    views = [("side view (x toward viewer)", (2, 1), 0), ("top view (y toward viewer)", (2, 0), 1)]
+    for row, (title, plane, depth) in enumerate(views):
+        for col, (state, label) in enumerate([(initial, "initial"), (final, "final")]):
+            ax = axes[row, col]
+            ax.set_xlim(-core_length / 2 - margin, core_length / 2 + margin)
+            ax.set_ylim(-1.6 * core_radius, 1.6 * core_radius)
+            colour = np.zeros_like(displacement) if label == "initial" else displacement
+            sc = _scatter(ax, state["x"], state["radius"], colour, plane, depth, vmax)
+            for z in (-core_length / 2, core_length / 2):
+                ax.axvline(z, color="r", lw=1)
+            ax.set_title(f"{label} state, {title}", fontsize=9)
+            ax.set_xlabel("z (m)")
+            ax.set_ylabel("y (m)" if plane[1] == 1 else "x (m)")
+    fig.colorbar(sc, ax=axes[:2, :], shrink=0.8, label="displacement (m)")
+    ax = axes[2, 0]
+    theta = np.degrees(np.mod(np.arctan2(broken_mid[:, 1], broken_mid[:, 0]), 2 * np.pi))
+    ax.scatter(broken_mid[:, 2], theta, s=6, c="r")
+    ax.axhspan(crack["strip_start_deg"], crack["strip_start_deg"] + 720.0 / len(crack["per_sector"]),
+               color="orange", alpha=0.2, label="strip with most broken bonds")
+    ax.set_xlim(-core_length / 2, core_length / 2)
+    ax.set_ylim(0, 360)
+    ax.set_xlabel("z (m)")
+    ax.set_ylabel("azimuth (deg, 0 = +x, 90 = top)")
+    ax.set_title(f"broken bonds on the lateral surface ({crack['broken_surface_bonds']}), "
+                 f"unrolled; linear crack: {crack['linear_crack_along_axis']}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    axes[2, 1].axis("off")
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_profile(edges, mean_all, mean_surface, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(1000 * centres, 1000 * mean_all, "o-", label="all spheres")
+    ax.plot(1000 * centres, 1000 * mean_surface, "s--", label="lateral surface")
+    ax.set_xlabel("initial axial position z (mm)")
+    ax.set_ylabel("mean lateral displacement (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
+            results_name="results.json", pictures=True) -> dict:
+    run_dir = Path(run_dir)
+    frames = read_dump(run_dir / f"dump.{tag}.particles")
+    if len(frames) < 2:
+        raise ValueError(f"{run_dir}: the particle dump has {len(frames)} frame(s), needs 2")
+    initial, final = positions(frames[0]), positions(frames[-1])
+    if not np.array_equal(initial["id"], final["id"]):
+        raise ValueError(f"{run_dir}: particles were lost between the first and last frame")
+    d_mean = 2 * float(initial["radius"].mean())
+    surface = np.hypot(*initial["x"][:, :2].T) + initial["radius"] > core_radius - 0.5 * d_mean
+    edges, mean_all, mean_surface, lateral = axial_profile(initial, final, core_length,
+                                                           n_bins, surface)
+    files = bond_files(run_dir, tag)
+    first, last = read_bonds_vtk(files[0]), read_bonds_vtk(files[-1])
+    broken = broken_bonds(first, last)
+    index = {i: k for k, i in enumerate(initial["id"])}
+    rows = np.array([[index[a], index[b]] for a, b in broken], dtype=int).reshape(-1, 2)
+    mid = 0.5 * (initial["x"][rows[:, 0]] + initial["x"][rows[:, 1]])
+    on_surface = np.hypot(mid[:, 0], mid[:, 1]) > core_radius - d_mean
+    crack = surface_cracks(mid[on_surface], core_length, n_bins, n_sectors)
+    displacement = np.linalg.norm(final["x"] - initial["x"], axis=1)
+    k_max = int(np.nanargmax(mean_all))
+    results = {
+        "particles": int(len(initial["id"])),
+        "bonds_at_start": int(np.sum(first["bond_state"] == INTACT)),
+        "bonds_broken": int(len(broken)),
+        "timesteps": [int(frames[0]["timestep"]), int(frames[-1]["timestep"])],
+        "axial_bin_centres_m": (0.5 * (edges[1:] + edges[:-1])).tolist(),
+        "lateral_displacement_mean_m": mean_all.tolist(),
+        "lateral_displacement_surface_mean_m": mean_surface.tolist(),
+        "lateral_displacement_max_bin_z_m": float(0.5 * (edges[k_max] + edges[k_max + 1])),
+        "lateral_displacement_max_m": float(lateral.max()),
+        "ends": end_measures(mean_all),
+        "surface": crack,
+    }
+    write_results(run_dir / results_name, results)
+    if pictures:
+        plot_states(initial, final, displacement, core_radius, core_length, mid[on_surface],
+                    crack, run_dir / "corebox_states.png")
+        plot_profile(edges, mean_all, mean_surface, run_dir / "corebox_profile.png")
+    return results
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("run_dir")
+    p.add_argument("--core-radius", type=float, required=True)
+    p.add_argument("--core-length", type=float, required=True)
+    p.add_argument("--run-tag", default="0")
+    p.add_argument("--axial-bins", type=int, default=10)
+    p.add_argument("--sectors", type=int, default=12)
+    p.add_argument("--results", default="results.json")
+    a = p.parse_args(argv)
+    r = analyse(a.run_dir, a.core_radius, a.core_length, a.run_tag, a.axial_bins, a.sectors,
+                a.results)
+    print(f"{r['particles']} spheres, {r['bonds_at_start']} bonds, {r['bonds_broken']} broken; "
+          f"{r['surface']['broken_surface_bonds']} on the lateral surface; linear crack: "
+          f"{r['surface']['linear_crack_along_axis']}; ends/middle: {r['ends']}")
+
+
+if __name__ == "__main__":
+    main()
