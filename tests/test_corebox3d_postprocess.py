@@ -1,0 +1,144 @@
+"""postprocess/corebox3d.py on synthetic core-box output with known answers (no LIGGGHTS,
+seconds): the axial profile of lateral displacement, the end-to-middle ratios, broken bonds
+found both by state and by absence, their location on the lateral surface, and the
+linear-crack measure (a strip of broken bonds along the axis, against scattered ones)."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "postprocess"))
+import corebox3d  # noqa: E402
+
+R, L, D = 0.01, 0.06, 0.002
+
+
+def core_spheres():
+    """Spheres on a grid inside the core (axis z): rings of radius 0.25R..0.9R."""
+    pts = []
+    for z in np.arange(-L / 2 + D / 2, L / 2, D):
+        pts.append([0.0, 0.0, z])
+        for r, n in ((0.45 * R, 8), (R - D / 2, 24)):
+            for k in range(n):
+                t = 2 * np.pi * (k + 0.5) / n
+                pts.append([r * np.cos(t), r * np.sin(t), z])
+    return np.array(pts)
+
+
+def write_dump(path, frames, radius):
+    with open(path, "w") as f:
+        for step, x in frames:
+            f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(x)}\n"
+                    "ITEM: BOX BOUNDS mm mm mm\n-1 1\n-1 1\n-1 1\n"
+                    "ITEM: ATOMS id type x y z vx vy vz radius\n")
+            for i, p in enumerate(x):
+                f.write(f"{i + 1} 1 {p[0]} {p[1]} {p[2]} 0 0 0 {radius}\n")
+
+
+def write_bonds(path, x, pairs, states):
+    """A legacy VTK file as dump local/gran/vtk writes it: lines, id1, id2, history."""
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
+    poly = vtk.vtkPolyData()
+    points = vtk.vtkPoints()
+    lines = vtk.vtkCellArray()
+    for a, b in pairs:
+        ia = points.InsertNextPoint(*x[a - 1])
+        ib = points.InsertNextPoint(*x[b - 1])
+        lines.InsertNextCell(2)
+        lines.InsertCellPoint(ia)
+        lines.InsertCellPoint(ib)
+    poly.SetPoints(points)
+    poly.SetLines(lines)
+    history = np.zeros((len(pairs), 4))
+    history[:, 0] = states
+    for name, values in (("id1", np.array([p[0] for p in pairs], float)),
+                         ("id2", np.array([p[1] for p in pairs], float)),
+                         ("history", history)):
+        arr = numpy_to_vtk(np.ascontiguousarray(values), deep=True)
+        arr.SetName(name)
+        poly.GetCellData().AddArray(arr)
+    w = vtk.vtkPolyDataWriter()
+    w.SetFileName(str(path))
+    w.SetInputData(poly)
+    w.Write()
+
+
+def neighbour_pairs(x):
+    d = np.linalg.norm(x[:, None] - x[None], axis=2)
+    a, b = np.nonzero(np.triu(d < 1.3 * D, 1))
+    return [(int(i) + 1, int(j) + 1) for i, j in zip(a, b)]
+
+
+def make_run(tmp_path, shift, broken):
+    """shift(x) -> lateral displacement field; broken(pairs, x) -> final states (0 = gone)."""
+    x0 = core_spheres()
+    x1 = x0.copy()
+    x1[:, 0] += shift(x0)
+    write_dump(tmp_path / "dump.0.particles", [(0, x0), (1000, x1)], D / 2)
+    pairs = neighbour_pairs(x0)
+    write_bonds(tmp_path / "bonds_0_0.vtk", x0, pairs, np.ones(len(pairs)))
+    states = broken(pairs, x0)
+    kept = [(p, s) for p, s in zip(pairs, states) if s != 0]
+    write_bonds(tmp_path / "bonds_0_1000.vtk", x1, [p for p, _ in kept], [s for _, s in kept])
+    return pairs, states
+
+
+def test_profile_finds_the_end_that_moves(tmp_path):
+    # the hi-end fifth moves 1 mm sideways, the rest 0.1 mm
+    shift = lambda x: np.where(x[:, 2] > 0.3 * L, 1e-3, 1e-4)  # noqa: E731
+    make_run(tmp_path, shift, lambda pairs, x: np.ones(len(pairs)))
+    r = corebox3d.analyse(tmp_path, R, L, n_bins=5, pictures=False)
+    assert r["lateral_displacement_mean_m"] == pytest.approx([1e-4] * 4 + [1e-3])
+    assert r["lateral_displacement_max_bin_z_m"] == pytest.approx(0.4 * L)
+    assert r["ends"]["end_hi_over_middle"] == pytest.approx(10.0)
+    assert r["ends"]["end_lo_over_middle"] == pytest.approx(1.0)
+    assert r["bonds_broken"] == 0 and r["surface"]["broken_surface_bonds"] == 0
+    assert not r["surface"]["linear_crack_along_axis"]
+
+
+def surface_pair(x, p):
+    mid = 0.5 * (x[p[0] - 1] + x[p[1] - 1])
+    return np.hypot(mid[0], mid[1]) > R - D
+
+
+def test_a_strip_of_broken_surface_bonds_is_a_linear_crack(tmp_path):
+    def broken(pairs, x):
+        # every surface bond whose midpoint lies within 30 deg of the top (+y) breaks: half
+        # in tension (state 2), half separated (absent from the last dump)
+        states = np.ones(len(pairs))
+        for k, p in enumerate(pairs):
+            mid = 0.5 * (x[p[0] - 1] + x[p[1] - 1])
+            theta = np.degrees(np.arctan2(mid[1], mid[0]))
+            if surface_pair(x, p) and abs(theta - 90) < 30:
+                states[k] = 2 if k % 2 else 0
+        return states
+    pairs, states = make_run(tmp_path, lambda x: np.zeros(len(x)), broken)
+    r = corebox3d.analyse(tmp_path, R, L, n_bins=6, pictures=True)
+    assert r["bonds_broken"] == int(np.sum(states != 1)) > 0
+    assert r["surface"]["broken_surface_bonds"] == r["bonds_broken"]
+    assert r["surface"]["linear_crack_along_axis"]
+    assert r["surface"]["strip_axial_coverage"] == 1.0
+    assert 60.0 <= r["surface"]["strip_start_deg"] <= 90.0
+    assert (tmp_path / "corebox_states.png").stat().st_size > 10000
+
+
+def test_scattered_broken_bonds_are_no_linear_crack(tmp_path):
+    rng = np.random.default_rng(3)
+    def broken(pairs, x):  # noqa: E306
+        return np.where(rng.random(len(pairs)) < 0.3, 0, 1)
+    pairs, states = make_run(tmp_path, lambda x: np.zeros(len(x)), broken)
+    r = corebox3d.analyse(tmp_path, R, L, n_bins=6, pictures=False)
+    assert r["bonds_broken"] == int(np.sum(states == 0))
+    n_surface = sum(1 for p, s in zip(pairs, states) if s == 0 and surface_pair(core_spheres(), p))
+    assert r["surface"]["broken_surface_bonds"] == n_surface
+    assert not r["surface"]["linear_crack_along_axis"]
+
+
+def test_lost_particles_are_an_error(tmp_path):
+    x0 = core_spheres()
+    write_dump(tmp_path / "dump.0.particles", [(0, x0), (1000, x0[:-1])], D / 2)
+    with pytest.raises(ValueError, match="lost"):
+        corebox3d.analyse(tmp_path, R, L, pictures=False)
