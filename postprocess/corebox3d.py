@@ -153,6 +153,7 @@ def plot_states(initial, final, displacement, core_radius, core_length, broken_m
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(3, 2, figsize=(12, 7.5),
                              gridspec_kw={"height_ratios": [1, 1, 1.1]})
+    fig.subplots_adjust(hspace=0.55)
     vmax = float(np.percentile(displacement, 99)) or 1e-12
     margin = 0.6 * core_radius
     views = [("side view (x toward viewer)", (2, 1), 0), ("top view (y toward viewer)", (2, 0), 1)]
