@@ -4,8 +4,9 @@
     /usr/bin/python3 corebox3d.py RUN_DIR --core-radius 0.01 --core-length 0.1 \
         [--run-tag 0] [--axial-bins 10] [--sectors 12] [--results results.json]
 
-Reads from RUN_DIR: dump.<tag>.particles (first frame = initial state, last = final),
-bonds_<tag>_<step>.vtk (first and last step) and counts.<tag>.txt. Writes there:
+Reads from RUN_DIR dump.<tag>.particles and bonds.<tag>.txt (ids and bond_state of every
+force-carrying pair); the first frame of each is the initial state, the last the final
+one. Writes there:
 - corebox_states.png: initial and final state side by side (side and top views,
   coloured by displacement), like Fig. 9, plus the unrolled lateral surface with its
   broken bonds;
@@ -22,7 +23,6 @@ two spheres, in the initial state, is within one mean diameter of the core's sur
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 
 import numpy as np
@@ -33,33 +33,28 @@ from results import write_results
 INTACT = 1
 
 
-def read_bonds_vtk(path) -> dict:
-    """Pairs of a dump local/gran/vtk file: {id1, id2, bond_state}, one entry per pair."""
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
-    reader = vtk.vtkPolyDataReader()
-    reader.SetFileName(str(path))
-    reader.ReadAllFieldsOn()
-    reader.Update()
-    data = reader.GetOutput().GetCellData()
-    arrays = {data.GetArrayName(i): vtk_to_numpy(data.GetArray(i))
-              for i in range(data.GetNumberOfArrays())}
-    if "id1" not in arrays or "history" not in arrays:
-        raise ValueError(f"{path}: needs id1, id2 and history (compute pair/gran/local id "
-                         f"history); has {sorted(arrays)}")
-    history = arrays["history"].reshape(len(arrays["id1"]), -1)
-    # cohesion bond/linear registers bond_state as the first history value
-    return {"id1": arrays["id1"].astype(int), "id2": arrays["id2"].astype(int),
-            "bond_state": history[:, 0].round().astype(int)}
-
-
-def bond_files(run_dir, tag) -> list:
-    pattern = re.compile(rf"bonds_{re.escape(str(tag))}_(\d+)\.vtk$")
-    found = [(int(m.group(1)), f) for f in Path(run_dir).glob(f"bonds_{tag}_*.vtk")
-             if (m := pattern.search(f.name))]
-    if len(found) < 2:
-        raise FileNotFoundError(f"{run_dir}: needs at least two bonds_{tag}_<step>.vtk files")
-    return [f for _, f in sorted(found)]
+def read_bond_frames(path) -> list:
+    """Frames of the scene's `dump local` of (id1, id2, bond_state) per pair:
+    [{timestep, id1, id2, bond_state}], in file order."""
+    frames = []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    i = 0
+    while i < len(lines):
+        if not lines[i].startswith("ITEM: TIMESTEP"):
+            i += 1
+            continue
+        n = int(lines[i + 3])
+        if len(lines[i + 8].split()) != 5:
+            raise ValueError(f"{path}: expected three columns (id1 id2 bond_state), "
+                             f"got {lines[i + 8]!r}")
+        rows = np.array([[float(v) for v in row.split()] for row in
+                         lines[i + 9:i + 9 + n]]).reshape(n, 3)
+        frames.append({"timestep": int(lines[i + 1]), "id1": rows[:, 0].astype(int),
+                       "id2": rows[:, 1].astype(int),
+                       "bond_state": rows[:, 2].round().astype(int)})
+        i += 9 + n
+    return frames
 
 
 def pair_keys(bonds, mask) -> set:
@@ -216,8 +211,13 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
     surface = np.hypot(*initial["x"][:, :2].T) + initial["radius"] > core_radius - 0.5 * d_mean
     edges, mean_all, mean_surface, lateral = axial_profile(initial, final, core_length,
                                                            n_bins, surface)
-    files = bond_files(run_dir, tag)
-    first, last = read_bonds_vtk(files[0]), read_bonds_vtk(files[-1])
+    bond_frames = read_bond_frames(run_dir / f"bonds.{tag}.txt")
+    if len(bond_frames) < 2:
+        raise ValueError(f"{run_dir}: bonds.{tag}.txt has {len(bond_frames)} frame(s), needs 2")
+    first, last = bond_frames[0], bond_frames[-1]
+    if (first["timestep"], last["timestep"]) != (frames[0]["timestep"], frames[-1]["timestep"]):
+        raise ValueError(f"{run_dir}: bond frames {first['timestep']}..{last['timestep']} do not "
+                         f"match particle frames {frames[0]['timestep']}..{frames[-1]['timestep']}")
     broken = broken_bonds(first, last)
     index = {i: k for k, i in enumerate(initial["id"])}
     rows = np.array([[index[a], index[b]] for a, b in broken], dtype=int).reshape(-1, 2)

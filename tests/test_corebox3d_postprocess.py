@@ -1,7 +1,8 @@
 """postprocess/corebox3d.py on synthetic core-box output with known answers (no LIGGGHTS,
 seconds): the axial profile of lateral displacement, the end-to-middle ratios, broken bonds
 found both by state and by absence, their location on the lateral surface, and the
-linear-crack measure (a strip of broken bonds along the axis, against scattered ones)."""
+linear-crack measure (a strip of broken bonds along the axis, against scattered ones).
+Bonds come from the scene's text dump of (id1, id2, bond_state) per force-carrying pair."""
 import sys
 from pathlib import Path
 
@@ -37,33 +38,15 @@ def write_dump(path, frames, radius):
                 f.write(f"{i + 1} 1 {p[0]} {p[1]} {p[2]} 0 0 0 {radius}\n")
 
 
-def write_bonds(path, x, pairs, states):
-    """A legacy VTK file as dump local/gran/vtk writes it: lines, id1, id2, history."""
-    import vtk
-    from vtk.util.numpy_support import numpy_to_vtk
-    poly = vtk.vtkPolyData()
-    points = vtk.vtkPoints()
-    lines = vtk.vtkCellArray()
-    for a, b in pairs:
-        ia = points.InsertNextPoint(*x[a - 1])
-        ib = points.InsertNextPoint(*x[b - 1])
-        lines.InsertNextCell(2)
-        lines.InsertCellPoint(ia)
-        lines.InsertCellPoint(ib)
-    poly.SetPoints(points)
-    poly.SetLines(lines)
-    history = np.zeros((len(pairs), 4))
-    history[:, 0] = states
-    for name, values in (("id1", np.array([p[0] for p in pairs], float)),
-                         ("id2", np.array([p[1] for p in pairs], float)),
-                         ("history", history)):
-        arr = numpy_to_vtk(np.ascontiguousarray(values), deep=True)
-        arr.SetName(name)
-        poly.GetCellData().AddArray(arr)
-    w = vtk.vtkPolyDataWriter()
-    w.SetFileName(str(path))
-    w.SetInputData(poly)
-    w.Write()
+def write_bonds(path, frames):
+    """The scene's `dump local` of (id1, id2, bond_state): frames of (step, pairs, states)."""
+    with open(path, "w") as f:
+        for step, pairs, states in frames:
+            f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(pairs)}\n"
+                    "ITEM: BOX BOUNDS mm mm mm\n-1 1\n-1 1\n-1 1\n"
+                    "ITEM: ENTRIES c_pairs[7] c_pairs[8] c_pairs[13] \n")
+            for (a, b), s in zip(pairs, states):
+                f.write(f"{a} {b} {int(s)} \n")
 
 
 def neighbour_pairs(x):
@@ -79,10 +62,10 @@ def make_run(tmp_path, shift, broken):
     x1[:, 0] += shift(x0)
     write_dump(tmp_path / "dump.0.particles", [(0, x0), (1000, x1)], D / 2)
     pairs = neighbour_pairs(x0)
-    write_bonds(tmp_path / "bonds_0_0.vtk", x0, pairs, np.ones(len(pairs)))
     states = broken(pairs, x0)
     kept = [(p, s) for p, s in zip(pairs, states) if s != 0]
-    write_bonds(tmp_path / "bonds_0_1000.vtk", x1, [p for p, _ in kept], [s for _, s in kept])
+    write_bonds(tmp_path / "bonds.0.txt", [(0, pairs, np.ones(len(pairs))),
+                                           (1000, [p for p, _ in kept], [s for _, s in kept])])
     return pairs, states
 
 
@@ -141,4 +124,12 @@ def test_lost_particles_are_an_error(tmp_path):
     x0 = core_spheres()
     write_dump(tmp_path / "dump.0.particles", [(0, x0), (1000, x0[:-1])], D / 2)
     with pytest.raises(ValueError, match="lost"):
+        corebox3d.analyse(tmp_path, R, L, pictures=False)
+
+
+def test_mismatched_bond_frames_are_an_error(tmp_path):
+    make_run(tmp_path, lambda x: np.zeros(len(x)), lambda pairs, x: np.ones(len(pairs)))
+    text = (tmp_path / "bonds.0.txt").read_text().replace("TIMESTEP\n1000", "TIMESTEP\n900")
+    (tmp_path / "bonds.0.txt").write_text(text)
+    with pytest.raises(ValueError, match="do not match"):
         corebox3d.analyse(tmp_path, R, L, pictures=False)
