@@ -155,8 +155,10 @@ def plot_states(initial, final, displacement, core_radius, core_length, broken_m
     for row, (title, plane, depth) in enumerate(views):
         for col, (state, label) in enumerate([(initial, "initial"), (final, "final")]):
             ax = axes[row, col]
-            ax.set_xlim(-core_length / 2 - margin, core_length / 2 + margin)
-            ax.set_ylim(-1.6 * core_radius, 1.6 * core_radius)
+            ax.set_xlim(min(-core_length / 2, final["x"][:, 2].min()) - margin,
+                        max(core_length / 2, final["x"][:, 2].max()) + margin)
+            ax.set_ylim(min(-1.6 * core_radius, final["x"][:, plane[1]].min() - margin),
+                        max(1.6 * core_radius, final["x"][:, plane[1]].max() + margin))
             colour = np.zeros_like(displacement) if label == "initial" else displacement
             sc = _scatter(ax, state["x"], state["radius"], colour, plane, depth, vmax)
             for z in (-core_length / 2, core_length / 2):
@@ -168,15 +170,17 @@ def plot_states(initial, final, displacement, core_radius, core_length, broken_m
     ax = axes[2, 0]
     theta = np.degrees(np.mod(np.arctan2(broken_mid[:, 1], broken_mid[:, 0]), 2 * np.pi))
     ax.scatter(broken_mid[:, 2], theta, s=6, c="r")
-    ax.axhspan(crack["strip_start_deg"], crack["strip_start_deg"] + 720.0 / len(crack["per_sector"]),
-               color="orange", alpha=0.2, label="strip with most broken bonds")
+    if crack["broken_surface_bonds"]:
+        ax.axhspan(crack["strip_start_deg"],
+                   crack["strip_start_deg"] + 720.0 / len(crack["per_sector"]),
+                   color="orange", alpha=0.2, label="strip with most broken bonds")
+        ax.legend(fontsize=7, loc="upper right")
     ax.set_xlim(-core_length / 2, core_length / 2)
     ax.set_ylim(0, 360)
     ax.set_xlabel("z (m)")
     ax.set_ylabel("azimuth (deg, 0 = +x, 90 = top)")
     ax.set_title(f"broken bonds on the lateral surface ({crack['broken_surface_bonds']}), "
                  f"unrolled; linear crack: {crack['linear_crack_along_axis']}", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
     axes[2, 1].axis("off")
     fig.savefig(path, dpi=130, bbox_inches="tight")
     plt.close(fig)
