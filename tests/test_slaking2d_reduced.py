@@ -40,7 +40,7 @@ def test_driver_strong_bonds_keep_shape_weak_ones_lose_most(tmp_path, liggghts_b
 @pytest.mark.long
 def test_reduced_variant_t_mu_10_loses_nearly_all_bonds_500_keeps_most(tmp_path, liggghts_bin):
     """The recorded reduced series' ends (100 x 100 mm, S = 800, ramp 0.5 s), two t_mu,
-    ~5 min (specimen 72 s, runs 66 and 137 s here): t_mu = 10 loses nearly all bonds, t_mu = 500 keeps most (README numbers:
+    94 s to ~5 min here, by load: t_mu = 10 loses nearly all bonds, t_mu = 500 keeps most (README numbers:
     99.8 % and 27 % broken)."""
     combined = drive(tmp_path, liggghts_bin, T_MUS="10 500", SPEEDUP="800", RAMP="0.5")
     weak, strong = combined["runs"]["10"], combined["runs"]["500"]
