@@ -37,23 +37,13 @@ def read_bond_frames(path) -> list:
     """Frames of the scene's `dump local` of (id1, id2, bond_state) per pair:
     [{timestep, id1, id2, bond_state}], in file order."""
     frames = []
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if not lines[i].startswith("ITEM: TIMESTEP"):
-            i += 1
-            continue
-        n = int(lines[i + 3])
-        if len(lines[i + 8].split()) != 5:
-            raise ValueError(f"{path}: expected three columns (id1 id2 bond_state), "
-                             f"got {lines[i + 8]!r}")
-        rows = np.array([[float(v) for v in row.split()] for row in
-                         lines[i + 9:i + 9 + n]]).reshape(n, 3)
-        frames.append({"timestep": int(lines[i + 1]), "id1": rows[:, 0].astype(int),
-                       "id2": rows[:, 1].astype(int),
-                       "bond_state": rows[:, 2].round().astype(int)})
-        i += 9 + n
+    for frame in read_dump(path):
+        columns = [k for k in frame if k not in ("timestep", "box")]
+        if len(columns) != 3:
+            raise ValueError(f"{path}: expected three columns (id1 id2 bond_state), got {columns}")
+        id1, id2, state = (frame[k] for k in columns)
+        frames.append({"timestep": frame["timestep"], "id1": id1.astype(int),
+                       "id2": id2.astype(int), "bond_state": state.round().astype(int)})
     return frames
 
 

@@ -67,7 +67,8 @@ def read_data(path) -> dict:
 
 
 def read_dump(path) -> list:
-    """Frames of a `dump custom` text file, each {timestep, box (3,2), name: array}.
+    """Frames of a `dump custom` (ITEM: ATOMS) or `dump local` (ITEM: ENTRIES) text file,
+    each {timestep, box (3,2), name: array}.
 
     Rows of each frame are sorted by `id` when there is an id column.
     """
