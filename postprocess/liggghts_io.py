@@ -93,3 +93,11 @@ def read_dump(path) -> list:
         frames.append(frame)
         i += 9 + natoms
     return frames
+
+
+def read_dump_tables(path) -> dict:
+    """{timestep: 2D array of the columns in dump order} for a dump custom or dump local
+    file; rows sorted by `id` when there is an id column; the last frame of a step wins."""
+    return {frame["timestep"]: np.column_stack([v for k, v in frame.items()
+                                                if k not in ("timestep", "box")])
+            for frame in read_dump(path)}

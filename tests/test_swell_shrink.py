@@ -2,10 +2,14 @@
 MPI migration, restarts, neighbour safety while swelling, bad input, and
 agreement with stock fix adapt driven by an atom-style variable."""
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
+from liggghts_io import read_dump_tables  # noqa: E402
 
 EXACT = 1e-12  # relative tolerance of "exact" diameters
 
@@ -92,23 +96,7 @@ THERMO = ("thermo_style custom step f_sw[1] f_sw[2] f_sw[3] f_sw[4] f_sw[5] f_sw
 
 def read_dump(path):
     """{step: array sorted by id with columns of the dump}, the last frame of a step wins."""
-    frames = {}
-    lines = Path(path).read_text().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            n = int(lines[i + 3])
-            j = i + 4
-            while not lines[j].startswith("ITEM: ATOMS"):
-                j += 1
-            rows = np.array([[float(v) for v in ln.split()] for ln in lines[j + 1:j + 1 + n]])
-            rows = rows.reshape(n, -1)
-            frames[step] = rows[np.argsort(rows[:, 0])]
-            i = j + 1 + n
-        else:
-            i += 1
-    return frames
+    return read_dump_tables(path)
 
 
 def assert_relative(actual, expected, tol, what):
@@ -480,25 +468,8 @@ def stock_adapt(nsteps):
 
 def read_contacts(path):
     """{step: set of (id_lo, id_hi)} from a dump local of pair/gran/local ids."""
-    frames = {}
-    lines = Path(path).read_text().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            n = int(lines[i + 3])
-            j = i + 4
-            while not lines[j].startswith("ITEM: ENTRIES"):
-                j += 1
-            pairs = set()
-            for ln in lines[j + 1:j + 1 + n]:
-                a, b = (int(float(v)) for v in ln.split()[:2])
-                pairs.add((min(a, b), max(a, b)))
-            frames[step] = pairs
-            i = j + 1 + n
-        else:
-            i += 1
-    return frames
+    return {step: {(int(min(a, b)), int(max(a, b))) for a, b in rows[:, :2]}
+            for step, rows in read_dump_tables(path).items()}
 
 
 def overlapping_pairs(rows, cdf=1.0):

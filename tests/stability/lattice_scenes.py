@@ -11,8 +11,13 @@ history, 14-16 rolling moment, 17 overlap.
 from __future__ import annotations
 
 import math
+from pathlib import Path
+import sys
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "postprocess"))
+from liggghts_io import read_dump_tables  # noqa: E402
 
 D = 1e-3
 RHO = 2600.0
@@ -97,22 +102,7 @@ def wall_fixes(n, a, overlap):
 
 def read_local(path):
     """{step: 2D array of the dump local columns}."""
-    frames = {}
-    lines = open(path).read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            n = int(lines[i + 3])
-            j = i + 4
-            while not lines[j].startswith("ITEM: ENTRIES"):
-                j += 1
-            rows = [[float(v) for v in ln.split()] for ln in lines[j + 1:j + 1 + n]]
-            frames[step] = np.array(rows).reshape(n, -1)
-            i = j + 1 + n
-        else:
-            i += 1
-    return frames
+    return read_dump_tables(path)
 
 
 def elastic_energy(rows, kn=KN, kt=KT):
