@@ -17,8 +17,11 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 
 
 def render(path, x, y, radius, values=None, label=None, title=None, scale=1e3,
-           cmap="viridis", vmin=None, vmax=None, window=None, dpi=150, size_inches=6.0):
+           cmap="viridis", vmin=None, vmax=None, extend="neither", window=None, dpi=150,
+           size_inches=6.0):
     """Draws disks at true size (lengths times `scale`, default in mm) and saves PNG.
+
+    extend: "max" marks values above vmax on the colour bar (they take vmax's colour).
 
     window: (xmin, xmax, ymin, ymax) in the input units, for enlarged views.
     """
@@ -33,7 +36,7 @@ def render(path, x, y, radius, values=None, label=None, title=None, scale=1e3,
         disks.set_array(np.asarray(values, float))
         disks.set_cmap(cmap)
         disks.set_clim(vmin, vmax)
-        fig.colorbar(disks, ax=ax, shrink=0.8, label=label)
+        fig.colorbar(disks, ax=ax, shrink=0.8, label=label, extend=extend)
     ax.add_collection(disks)
     if window is None:
         pad = 2 * radius.max()

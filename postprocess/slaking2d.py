@@ -95,13 +95,14 @@ def snapshot_measures(frames, speedup) -> list:
 def render_snapshots(run_dir, frames, dt, speedup, zoom):
     first = frames[0]
     displacement = [np.hypot(f["x"] - first["x"], f["y"] - first["y"]) * 1e3 for f in frames]
-    vmax = max(float(d.max()) for d in displacement) or 1.0
+    # a few ejected edge disks travel far; the colour scale is for the specimen itself
+    vmax = float(np.percentile(displacement[-1], 99.0)) or 1.0
     written = []
     for frame, disp in zip(frames, displacement):
         paper_time = frame["timestep"] * dt * speedup
         path = Path(run_dir) / f"snapshot_t{paper_time:.2f}.png"
         render2d.render(path, frame["x"], frame["y"], frame["radius"], values=disp,
-                        label="displacement (mm)", vmin=0, vmax=vmax,
+                        label="displacement (mm)", vmin=0, vmax=vmax, extend="max",
                         title=f"t = {paper_time:.2f} s (paper time)")
         written.append(path.name)
     last = frames[-1]
@@ -109,7 +110,7 @@ def render_snapshots(run_dir, frames, dt, speedup, zoom):
     cx, cy = 0.5 * (box["xmin"] + box["xmax"]), 0.5 * (box["ymin"] + box["ymax"])
     hw, hh = 0.5 * zoom * box["width"], 0.5 * zoom * box["height"]
     render2d.render(Path(run_dir) / "enlarged_final.png", last["x"], last["y"], last["radius"],
-                    values=displacement[-1], label="displacement (mm)",
+                    values=displacement[-1], label="displacement (mm)", vmax=vmax, extend="max",
                     window=(cx - hw, cx + hw, cy - hh, cy + hh),
                     title=f"t = {last['timestep'] * dt * speedup:.2f} s, centre x{1 / zoom:.0f}")
     return written + ["enlarged_final.png"]
