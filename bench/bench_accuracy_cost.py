@@ -7,7 +7,8 @@ Case: input-scripts/slaking2d/in.slaking2d with the paper's model on the paper's
 reacts most to the settings), 2 wet-dry cycles, 2 MPI ranks.
   nominal   = the reduced variant's settings except S: S = 50, dt 5e-7 s, damping ratio 0.05,
               rate ramp 0.5 s (paper time), d_mean 1 mm;
-  reference = nominal with S = 10 (the most accurate run affordable here, ~25 min on 2 cores);
+  reference = nominal with S = 20 (the most accurate run affordable in this session: 23 min on
+              2 shared cores; S = 10 would take about 45);
   each other run changes one knob of the nominal: S, dt, damping ratio, ramp, d_mean (the
   particle count at fixed specimen size).
 Observables (postprocess/slaking2d.py results.json): final intact-bond fraction, bonds broken
@@ -40,11 +41,11 @@ T_MU = 50.0
 RANKS = 2
 
 NOMINAL = {"speedup": 50, "dt": 5e-7, "damping_ratio": 0.05, "ramp": 0.5, "d_mean": 1e-3}
-REFERENCE_NAME = "speedup=10"
+REFERENCE_NAME = "speedup=20"
 KNOBS = {
-    "speedup": [100, 20, 10],
+    "speedup": [100, 20],
     "dt": [1e-6],
-    "damping_ratio": [0.025, 0.1],
+    "damping_ratio": [0.1],
     "ramp": [0.0],
     "d_mean": [1.4e-3],
 }
@@ -148,14 +149,14 @@ def plot(runs, path):
             ax.plot([runs[n]["loop_s"] / 60 for n in names], [value(runs[n]) for n in names], "o-", label=knob)
         ax.plot([nom["loop_s"] / 60], [value(nom)], "ks", label="nominal (S = 50)")
         ax.axhline(TARGET, color="grey", ls="--", lw=0.8, label="2 % target")
-        ax.axvline(runs[REFERENCE_NAME]["loop_s"] / 60, color="k", ls=":", label="reference cost (S = 10)")
+        ax.axvline(runs[REFERENCE_NAME]["loop_s"] / 60, color="k", ls=":", label="reference cost (S = 20)")
         ax.set_xscale("log")
         ax.set_yscale("symlog", linthresh=1e-3)
         ax.set_xlabel("loop time on 2 ranks, min")
         ax.set_ylabel(label)
         ax.legend(fontsize=7)
     fig.suptitle(f"Reduced 2D slaking, 100 x 100 mm, {nom['atoms']} disks, t_mu = {T_MU:g} N: "
-                 "error against S = 10 vs cost, one knob changed from the nominal at a time", fontsize=10)
+                 "error against S = 20 vs cost, one knob changed from the nominal at a time", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
