@@ -4,6 +4,7 @@ very weak ones lose most. The long test runs the real reduced variant."""
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -35,6 +36,23 @@ def test_driver_strong_bonds_keep_shape_weak_ones_lose_most(tmp_path, liggghts_b
     assert weak["snapshots"][-1]["area_change"] > 0.2
     for name in ("bonds_all.png", "t_mu_0.1/enlarged_final.png", "t_mu_10000/bonds.png"):
         assert (tmp_path / "out" / name).stat().st_size > 0
+    check_table(tmp_path / "out", combined)
+
+
+def check_table(out, combined):
+    """postprocess/slaking2d_table.py: one row per run, with the series' S, ramp and wall
+    time, and per-phase breaks that add up to the bonds lost (no bond forms after t = 0)."""
+    table = subprocess.run([sys.executable, str(REPO / "postprocess" / "slaking2d_table.py"),
+                            str(out / "t_mu_0.1"), str(out / "t_mu_10000")],
+                           check=True, capture_output=True, text=True).stdout.splitlines()
+    assert len(table) == 4
+    for line, t_mu in zip(table[2:], ("0.1", "10000")):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        run = combined["runs"][t_mu]
+        assert cells[:4] == ["400", "0.5", t_mu, f"{run['bonds_initial']:.0f}"]
+        assert cells[-1] == f"{run['wall_time_s']} s"
+        breaks = [int(n) for pair in cells[5:7] for n in pair.split(" / ")]
+        assert sum(breaks) == run["bonds_initial"] - run["bonds_final"]
 
 
 @pytest.mark.long
