@@ -1,0 +1,341 @@
+#!/usr/bin/python3
+"""Accuracy against cost for the reduced 2D compression test (issue 7 section 1): each cost
+knob varied alone against the most accurate setting affordable here; for every run the wall
+time, the particle-steps, and the error of the UCS (peak stress) and of the strain at the peak.
+
+Case: input-scripts/compression2d/in.compression2d with the paper's law (contact_bond.in,
+shifted envelope, c_mu = 0, b = 0.1), t_mu = 500 N at d_mean = 1 mm, on a specimen of
+--scale x (100 x 200 mm) (seed 1). Knobs (KNOBS): platen speed, time step as a fraction of
+the critical step of the lightest pair (2 sqrt(m_eff/kn), as fix check/timestep/linear
+reports it), contact damping ratio, and the mean disk diameter at fixed specimen size.
+
+A change of d_mean at fixed t_mu is a different material: in 2D a bond's force spreads over
+the disk's width, so the strength scales as t_mu/d. The resolution runs therefore keep the
+material, t_mu proportional to d_mean (kn, kt, mu, b unchanged; they set a size-independent
+2D modulus and friction), and the error is what resolution alone changes.
+
+The reference run repeated on 2 MPI ranks differs from it only by round-off, which grows
+through the cracks: that difference is the noise floor of the observables.
+
+    /usr/bin/python3 bench/bench_accuracy_cost_compression.py [--scale 0.2] [--jobs 2]
+        -> bench/results/accuracy_cost_compression.json, .png; a markdown table on stdout
+    /usr/bin/python3 bench/bench_accuracy_cost_compression.py --replot
+    --series checks: nominal, half damping, half speed and the nominal on 2 ranks only
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "postprocess"))
+from compression2d import read_curve, strength  # noqa: E402
+from liggghts_io import read_data  # noqa: E402
+
+BIN = REPO / "build" / "liggghts"
+CASE = REPO / "input-scripts" / "compression2d"
+RESULTS = REPO / "bench" / "results"
+
+KN = 1.0e8            # N/m, in.compression2d's kn
+DENSITY = 2600.0      # kg/m3
+T_MU_AT_1MM = 500.0   # N, the central case of compression2d/README.md
+STRAIN_MAX = 0.025    # the 20 x 40 mm specimen peaks at 1.4-1.6 % strain
+
+REFERENCE = {"v_platen": 0.005, "dt_fraction": 0.05, "damping_ratio": 0.05, "d_mean_mm": 1.0}
+KNOBS = {
+    "v_platen": [0.01, 0.02, 0.04],
+    "dt_fraction": [0.1, 0.2, 0.4],
+    "damping_ratio": [0.025, 0.1],
+    "d_mean_mm": [1.4, 0.7],
+}
+# issue 5's checks at the scene's nominal settings (dt 5e-7 s is 0.098 dt_crit)
+NOMINAL = {"v_platen": 0.01, "dt_fraction": 0.1, "damping_ratio": 0.05, "d_mean_mm": 1.0}
+CHECKS = {"half damping": {"damping_ratio": 0.025}, "half speed": {"v_platen": 0.005}}
+TOLERANCE = 0.02      # the issue's "say, 2 % error"
+# each stress-strain row averages over this much strain in every run, whatever its speed and
+# time step, so that no run's peak is smoothed more than another's
+STRAIN_WINDOW = 2.5e-5
+
+
+def critical_step(diameters, density=DENSITY, kn=KN):
+    """2 sqrt(m_eff/kn) of the two lightest disks (unit thickness), as
+    fix check/timestep/linear computes it."""
+    d = np.sort(np.asarray(diameters, float))[:2]
+    m = density * math.pi * (d / 2) ** 2
+    return 2.0 * math.sqrt(m[0] * m[1] / (m[0] + m[1]) / kn)
+
+
+def steps_for(strain_max, height, v_platen, dt):
+    """in.compression2d's n_steps: the platens approach 2 v t."""
+    return math.ceil(strain_max * height / (2 * v_platen * dt))
+
+
+# in.compression2d's loading thermo columns (LIGGGHTS cuts the names in its header)
+THERMO = ("step", "time", "strain", "stress_kPa", "f_top", "f_bottom", "atoms", "bonds_intact",
+          "dt_over_dt_crit", "dt_crit", "ke", "cpuremain")
+
+
+def output_interval(height, v_platen, dt, strain_window=STRAIN_WINDOW):
+    """Steps per stress-strain row: a multiple of 10 (rows average every 10th step)
+    spanning about strain_window."""
+    return max(10, 10 * round(strain_window * height / (2 * v_platen * dt) / 10))
+
+
+def parse_log(text):
+    """Loop times, steps, atoms and the last loading thermo row of a LIGGGHTS screen output."""
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+    if not loops:
+        raise ValueError("no 'Loop time' line in the output")
+    loading = False
+    last_row = None
+    for line in text.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            loading = words[:2] == ["Step", "Time"] and len(words) == len(THERMO)
+        elif loading and len(words) == len(THERMO) and re.fullmatch(r"\d+", words[0]):
+            last_row = dict(zip(THERMO, map(float, words)))
+    return {"loop_s": sum(float(t) for t, _, _, _ in loops),
+            "procs": int(loops[-1][1]),
+            "steps": sum(int(n) for _, _, n, _ in loops),
+            "atoms": int(loops[-1][3]),
+            "last_thermo": last_row}
+
+
+def mpi_env():
+    env = dict(os.environ)
+    env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+                "OMPI_MCA_btl_vader_single_copy_mechanism": "none"})
+    return env
+
+
+def run_case(workdir, specimen, settings, geometry, nprocs=1, strain_max=STRAIN_MAX):
+    """One compression run; returns its cost and its strength."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    for f in workdir.glob("stress_strain.*.txt"):
+        f.unlink()
+    d_mean = settings["d_mean_mm"] * 1e-3
+    dt = settings["dt_fraction"] * geometry["dt_crit"]
+    t_mu = T_MU_AT_1MM * settings["d_mean_mm"]
+    args = [str(BIN), "-in", str(CASE / "in.compression2d"), "-log", "log.liggghts",
+            "-var", "specimen", str(specimen), "-var", "platen_file", str(geometry["platen"]),
+            "-var", "platen_half_width", repr(geometry["platen_half_width"]),
+            "-var", "contact_file", "../common/contact_bond.in", "-var", "t_mu", repr(t_mu),
+            "-var", "d_mean", repr(d_mean), "-var", "dt", repr(dt),
+            "-var", "v_platen", repr(settings["v_platen"]),
+            "-var", "damping_ratio", repr(settings["damping_ratio"]),
+            "-var", "strain_max", repr(strain_max), "-var", "output_every",
+            str(output_interval(geometry["height"], settings["v_platen"], dt)),
+            "-var", "thermo_every", "50000", "-var", "dump_every", "100000000",
+            "-var", "checkpoint_every", "100000000"]
+    if nprocs > 1:
+        args = [shutil.which("mpirun") or "mpirun", "-np", str(nprocs)] + args
+    t0 = time.time()
+    out = subprocess.run(args, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         text=True, env=mpi_env(), stdin=subprocess.DEVNULL)
+    wall = time.time() - t0
+    (workdir / "screen.txt").write_text(out.stdout)
+    if out.returncode:
+        raise SystemExit(f"{workdir}: exit {out.returncode}\n{out.stdout[-3000:]}")
+    log = parse_log(out.stdout)
+    bonds = re.findall(r"form_bonds: (\d+) bonds", out.stdout)
+    peak = strength(read_curve(workdir))
+    return {"settings": settings, "t_mu": t_mu, "dt": dt, "nprocs": nprocs, "wall_s": wall,
+            "loop_s": log["loop_s"], "core_s": log["loop_s"] * log["procs"],
+            "steps": log["steps"], "atoms": log["atoms"],
+            "atoms_initial": geometry["atoms"], "bonds_formed": int(bonds[0]) if bonds else None,
+            "bonds_intact_end": int(log["last_thermo"]["bonds_intact"]),
+            "dt_over_dt_crit_reported": log["last_thermo"]["dt_over_dt_crit"],
+            "dt_crit_reported": log["last_thermo"]["dt_crit"],
+            "particle_steps": log["steps"] * log["atoms"], **peak}
+
+
+def evaluate(runs, reference="reference", noise="reference, 2 ranks"):
+    """Relative errors of UCS and strain at peak against the reference, cost ratios and
+    serial throughput; adds them to each run in place."""
+    ref = runs[reference]
+    for r in runs.values():
+        r["error_ucs"] = (r["ucs_kPa"] - ref["ucs_kPa"]) / ref["ucs_kPa"]
+        r["error_strain_at_peak"] = (r["strain_at_peak"] - ref["strain_at_peak"]) / ref["strain_at_peak"]
+        r["cost_ratio"] = r["particle_steps"] / ref["particle_steps"]
+        r["particle_steps_per_core_s"] = r["particle_steps"] / r["core_s"] if r["core_s"] else None
+    floor = runs.get(noise)
+    return {"ucs": abs(floor["error_ucs"]), "strain_at_peak": abs(floor["error_strain_at_peak"])} \
+        if floor else None
+
+
+def recommend(runs, noise_floor, tolerance=TOLERANCE, knobs=KNOBS, reference=REFERENCE):
+    """Per knob, the cheapest value whose UCS error is within max(tolerance, noise floor)
+    (strain at peak reported, not used: it jumps between teeth of the saw-tooth curve)."""
+    limit = max(tolerance, noise_floor["ucs"] if noise_floor else 0.0)
+    best = {}
+    for knob, values in knobs.items():
+        ok = [(runs[f"{knob}={v}"]["particle_steps"], v) for v in values
+              if f"{knob}={v}" in runs and abs(runs[f"{knob}={v}"]["error_ucs"]) <= limit]
+        cheaper = [(c, v) for c, v in ok if c < runs["reference"]["particle_steps"]]
+        best[knob] = min(cheaper)[1] if cheaper else reference[knob]
+    return {"ucs_error_limit": limit, "settings": best}
+
+
+def core_hours(particles, strain_max, height, v_platen, dt, rate):
+    """Full-scale cost from a measured rate in particle-steps per core-second."""
+    steps = steps_for(strain_max, height, v_platen, dt)
+    return {"steps": steps, "particle_steps": particles * steps,
+            "core_hours": particles * steps / rate / 3600.0}
+
+
+def table(runs):
+    lines = ["| run | disks | steps | particle-steps | core-s | cost / ref | UCS (kN/m2) | UCS error "
+             "| strain at peak | error |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, r in runs.items():
+        lines.append(f"| {name} | {r['atoms']} | {r['steps']:,} | {r['particle_steps']:.3g} | "
+                     f"{r['core_s']:.0f} | {r['cost_ratio']:.2f} | {r['ucs_kPa']:.1f} | "
+                     f"{100 * r['error_ucs']:+.1f} % | {100 * r['strain_at_peak']:.2f} % | "
+                     f"{100 * r['error_strain_at_peak']:+.1f} % |")
+    return "\n".join(lines)
+
+
+def plot(runs, noise_floor, path, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ref = runs["reference"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, key, label in ((axes[0], "error_ucs", "|UCS error|"),
+                           (axes[1], "error_strain_at_peak", "|error of strain at peak|")):
+        for knob in KNOBS:
+            pts = sorted((r["particle_steps"], abs(r[key]), n.split("=", 1)[1])
+                         for n, r in runs.items() if n.startswith(knob + "="))
+            if pts:
+                ax.plot([p[0] for p in pts], [100 * p[1] for p in pts], "o-", label=knob)
+                for c, e, v in pts:
+                    ax.annotate(v, (c, 100 * e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        if "combined" in runs:
+            r = runs["combined"]
+            ax.plot(r["particle_steps"], 100 * abs(r[key]), "k*", ms=10, label="combined")
+        ax.axvline(ref["particle_steps"], color="k", ls=":", label="reference cost")
+        if noise_floor:
+            ax.axhline(100 * noise_floor["ucs" if key == "error_ucs" else "strain_at_peak"],
+                       color="grey", ls="--", label="noise floor (ref. on 2 ranks)")
+        ax.axhline(100 * TOLERANCE, color="r", ls="-.", lw=0.8, label="2 %")
+        ax.set_xscale("log")
+        ax.set_xlabel("cost: particle-steps")
+        ax.set_ylabel(label + " (%)")
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def prepare(work, scale, d_mean_mm):
+    """Specimen of scale x (100 x 200 mm), seed 1, disks of mean diameter d_mean_mm, and
+    the platen; cached in work."""
+    spec = work / f"spec_s{scale}_d{d_mean_mm}" / "specimen.data"
+    if not spec.exists():
+        subprocess.run([sys.executable, str(REPO / "input-scripts/specimen/prepare_specimen.py"),
+                        "rect2d", "--width", "0.1", "--height", "0.2", "--scale", str(scale),
+                        "--seed", "1", "--d-mean", repr(d_mean_mm * 1e-3),
+                        "--workdir", str(spec.parent), "--liggghts", str(BIN)],
+                       check=True, stdout=subprocess.DEVNULL)
+    platen_half_width = round(0.15 * scale, 6)
+    platen = work / f"platen_{platen_half_width}.stl"
+    if not platen.exists():
+        subprocess.run([sys.executable, str(CASE / "make_platen_stl.py"), "--half-width",
+                        repr(platen_half_width), "--out", str(platen)], check=True,
+                       stdout=subprocess.DEVNULL)
+    data = read_data(spec)
+    radius = np.asarray(data["diameter"]) / 2
+    y = data["x"][:, 1]
+    return spec, {"platen": platen, "platen_half_width": platen_half_width,
+                  "dt_crit": critical_step(data["diameter"]), "atoms": len(radius),
+                  "height": float((y + radius).max() - (y - radius).min())}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scale", type=float, default=0.2, help="specimen = scale x (100 x 200 mm)")
+    ap.add_argument("--workdir", default="/tmp/acc_comp")
+    ap.add_argument("--jobs", type=int, default=2, help="serial runs at a time (one per core)")
+    ap.add_argument("--series", choices=("knobs", "checks"), default="knobs")
+    ap.add_argument("--strain-max", type=float, default=STRAIN_MAX)
+    ap.add_argument("--replot", action="store_true", help="plot and tabulate the recorded JSON")
+    ap.add_argument("--out", default=str(RESULTS / "accuracy_cost_compression.json"),
+                    help="JSON record; the PNG goes next to it")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    record = json.loads(out.read_text()) if out.exists() else {}
+    if a.replot:
+        report(record, out.with_suffix(".png"))
+        return
+    work = Path(a.workdir)
+    work.mkdir(parents=True, exist_ok=True)
+    base = NOMINAL if a.series == "checks" else REFERENCE
+    plan = {"reference": base, **{f"{k}={v}": {**base, k: v} for k, vs in KNOBS.items() for v in vs}} \
+        if a.series == "knobs" else {"reference": base, **{n: {**base, **c} for n, c in CHECKS.items()}}
+    specimens = {d: prepare(work, a.scale, d) for d in sorted({s["d_mean_mm"] for s in plan.values()})}
+    tag = f"{a.series}_s{a.scale}"
+    # the case includes ../common/*.in relative to each run folder
+    (work / tag).mkdir(exist_ok=True)
+    if not (work / tag / "common").exists():
+        os.symlink(REPO / "input-scripts/common", work / tag / "common")
+
+    def one(item, nprocs=1):
+        name, settings = item
+        spec, geometry = specimens[settings["d_mean_mm"]]
+        r = run_case(work / tag / name.replace(" ", "_").replace(",", ""), spec, settings,
+                     geometry, nprocs, a.strain_max)
+        print(f"{name}: UCS {r['ucs_kPa']:.1f} kN/m2 at {100 * r['strain_at_peak']:.2f} %, "
+              f"{r['steps']} steps, {r['core_s']:.0f} core-s", flush=True)
+        return name, r
+
+    with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        runs = dict(pool.map(one, plan.items()))
+    runs["reference, 2 ranks"] = one(("reference, 2 ranks", base), nprocs=2)[1]
+    series = {"scale": a.scale, "strain_max": a.strain_max, "t_mu_at_1mm": T_MU_AT_1MM,
+              "reference": base, "dt_crit": {str(d): g["dt_crit"] for d, (_, g) in specimens.items()},
+              "height_m": specimens[1.0][1]["height"], "runs": runs}
+    floor = evaluate(runs)
+    if a.series == "knobs":
+        best = recommend(runs, floor)
+        combined = {k: best["settings"][k] for k in REFERENCE}
+        if combined != REFERENCE:
+            runs["combined"] = one(("combined", combined))[1]
+            evaluate(runs)
+        series["recommendation"] = best
+    series["noise_floor"] = floor
+    record[tag] = series
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(record, indent=2) + "\n")
+    report(record, out.with_suffix(".png"))
+
+
+def report(record, png):
+    for tag, series in record.items():
+        if not isinstance(series, dict) or "runs" not in series:
+            continue
+        floor = evaluate(series["runs"])
+        print(f"\n## {tag}: noise floor {floor}")
+        print(table(series["runs"]))
+        if tag.startswith("knobs"):
+            ref = series["runs"]["reference"]
+            plot(series["runs"], floor, png,
+                 f"2D compression, {series['scale'] * 100:.0f} x {series['scale'] * 200:.0f} mm, "
+                 f"{ref['atoms']} disks, t_mu = {series['t_mu_at_1mm']:.0f} N x d/1 mm; reference "
+                 + ", ".join(f"{k} {v}" for k, v in series["reference"].items()))
+            print("recommendation:", series.get("recommendation"))
+
+
+if __name__ == "__main__":
+    main()
