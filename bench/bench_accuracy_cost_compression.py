@@ -300,8 +300,16 @@ def main(argv=None):
               f"{r['steps']} steps, {r['core_s']:.0f} core-s", flush=True)
         return name, r
 
+    def expected_cost(item):
+        settings = item[1]
+        geometry = specimens[settings["d_mean_mm"]][1]
+        return geometry["atoms"] * steps_for(a.strain_max, geometry["height"], settings["v_platen"],
+                                             settings["dt_fraction"] * geometry["dt_crit"])
+
+    # longest first, so that the last runs do not leave a core idle
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        runs = dict(pool.map(one, plan.items()))
+        done = dict(pool.map(one, sorted(plan.items(), key=expected_cost, reverse=True)))
+    runs = {name: done[name] for name in plan}
     runs["reference, 2 ranks"] = one(("reference, 2 ranks", base), nprocs=2)[1]
     series = {"scale": a.scale, "strain_max": a.strain_max, "t_mu_at_1mm": T_MU_AT_1MM,
               "reference": base, "dt_crit": {str(d): g["dt_crit"] for d, (_, g) in specimens.items()},
