@@ -20,8 +20,8 @@ COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_coun
            "f_end_lo", "f_end_hi")
 
 
-def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
-    import liggghts_harness as harness
+def tiny_core_box(tmp_path, liggghts_bin):
+    """A 12 x 24 mm core of 2 mm spheres in its box, as the case's README makes it."""
     spec = tmp_path / "spec"
     subprocess.run([sys.executable, str(SCRIPTS / "specimen" / "prepare_specimen.py"),
                     "cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3",
@@ -33,6 +33,12 @@ def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
                     "--core-diameter", "0.012", "--core-length", "0.024", "--outdir", str(work)],
                    check=True, capture_output=True)
     shutil.copy(spec / "specimen.data", work / "specimen.data")
+    return work
+
+
+def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
+    import liggghts_harness as harness
+    work = tiny_core_box(tmp_path, liggghts_bin)
     run = harness.run((SCRIPTS / "corebox3d" / "in.corebox3d").read_text(), work,
                       binary=liggghts_bin,
                       variables={"core_radius": 0.006, "core_length": 0.024, "speedup": 200,
@@ -58,3 +64,27 @@ def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
     for kind in ("particles", "bonds"):
         files = sorted(f for f in work.glob(f"{kind}_0_*.vtk") if "boundingBox" not in f.name)
         assert files and "POINTS" in files[-1].read_text(errors="replace")[:400]
+
+
+def test_start_check_stops_at_stop_step_without_marking_the_run_finished(tmp_path, liggghts_bin):
+    """stop_step (the full-scale start check): the paper's schedule (S = 1) runs to exactly
+    that step, checkpoints on the way, and its last restart is stop.restart, so that
+    run_case.sbatch does not take the run for finished; nothing is lost."""
+    import liggghts_harness as harness
+    work = tiny_core_box(tmp_path, liggghts_bin)
+    run = harness.run((SCRIPTS / "corebox3d" / "in.corebox3d").read_text(), work,
+                      binary=liggghts_bin,
+                      variables={"core_radius": 0.006, "core_length": 0.024, "stop_step": 300,
+                                 "checkpoint_every": 200, "output_every": 50, "thermo_every": 100})
+    thermo = run.last_thermo()
+    assert thermo["Step"][-1] == 300
+    assert thermo["Atoms"][0] == thermo["Atoms"][-1]
+    assert (work / "stop.restart").exists() and not (work / "final.restart").exists()
+    assert (work / "ckpt.1.restart").exists()      # the checkpoint at step 200
+    rows = np.loadtxt(work / "counts.0.txt", comments="#", ndmin=2)
+    c = {name: rows[:, k] for k, name in enumerate(COLUMNS)}
+    # the S = 1 schedule: D/D_ini = 1 + 0.1 t / T_sw at t = 300 x 2e-7 s (the file has 6 digits)
+    assert c["time"][-1] == pytest.approx(300 * 2e-7, rel=1e-6)
+    assert c["d_ratio"][-1] == pytest.approx(1 + 0.1 * 300 * 2e-7, abs=5e-6)
+    formed = int(next(l for l in run.output.splitlines() if l.startswith("form_bonds:")).split()[1])
+    assert c["bond_count"][-1] + c["broken_tension"][-1] + c["broken_shear"][-1] == formed
