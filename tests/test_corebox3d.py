@@ -88,3 +88,22 @@ def test_start_check_stops_at_stop_step_without_marking_the_run_finished(tmp_pat
     assert c["d_ratio"][-1] == pytest.approx(1 + 0.1 * 300 * 2e-7, abs=5e-6)
     formed = int(next(l for l in run.output.splitlines() if l.startswith("form_bonds:")).split()[1])
     assert c["bond_count"][-1] + c["broken_tension"][-1] + c["broken_shear"][-1] == formed
+
+
+def test_start_check_script_on_a_tiny_core(tmp_path, liggghts_bin):
+    """start_check_full.sh (the full-scale start check) on a 12 x 24 mm core: it prepares the
+    specimen, runs exactly STOP_STEP steps and reports counts that add up."""
+    import json
+    import os
+    env = dict(os.environ, OUT=str(tmp_path / "check"), NP="1", DIAMETER="0.012", LENGTH="0.024",
+               STOP_STEP="200", CHECKPOINT_EVERY="100", LIGGGHTS=str(liggghts_bin))
+    subprocess.run(["bash", str(SCRIPTS / "corebox3d" / "start_check_full.sh")], env=env,
+                   check=True, capture_output=True)
+    r = json.loads((tmp_path / "check" / "start_check.json").read_text())
+    data = liggghts_io.read_data(tmp_path / "check" / "spec" / "specimen.data")
+    assert r["particles"] == r["atoms_end"] == len(data["id"])
+    assert r["steps_run"] == 200 and r["last_chunk_steps"] == 100
+    assert r["bonds_intact_end"] + r["bonds_broken_end"] == r["bonds_formed"] > 100
+    assert r["full_run_steps"] == 10_000_000
+    assert r["full_run_core_hours"] == pytest.approx(
+        1e7 * r["atoms_end"] / r["particle_steps_per_core_s"] / 3600)
