@@ -62,6 +62,11 @@ KNOBS = {
 # issue 5's checks at the scene's nominal settings (dt 5e-7 s is 0.098 dt_crit)
 NOMINAL = {"v_platen": 0.01, "dt_fraction": 0.1, "damping_ratio": 0.05, "d_mean_mm": 1.0}
 CHECKS = {"half damping": {"damping_ratio": 0.025}, "half speed": {"v_platen": 0.005}}
+# the reference with its time step changed by +-1 %: an integration error far below any knob's,
+# but unlike round-off it changes the contact forces enough to move the crack paths. The
+# spread of these runs (and of the reference on 2 ranks) is the scatter floor.
+SCATTER = {"scatter dt_fraction=0.0495": {"dt_fraction": 0.0495},
+           "scatter dt_fraction=0.0505": {"dt_fraction": 0.0505}}
 TOLERANCE = 0.02      # the issue's "say, 2 % error"
 # each stress-strain row averages over this much strain in every run, whatever its speed and
 # time step, so that no run's peak is smoothed more than another's
@@ -112,6 +117,27 @@ def parse_log(text):
             "last_thermo": last_row}
 
 
+FIRST_CRACK_DROP = 0.1   # a fall of 10 % below the highest stress so far is a crack
+
+
+def peak_measures(curve):
+    """UCS (the peak), the strain at the peak, the strain where the stress first reaches
+    95 % of the peak, and the first crack: the highest stress before the stress first falls
+    FIRST_CRACK_DROP below its running maximum (once that is above half the peak), and its strain. The curve is a saw-tooth whose teeth are
+    nearly equally high, so the peak and its strain jump between teeth when anything
+    changes; the first crack comes before that."""
+    peak = strength(curve)
+    stress = curve["stress_kPa"]
+    first = int(np.argmax(stress >= 0.95 * peak["ucs_kPa"]))
+    running = np.maximum.accumulate(stress)
+    # cracks only once loaded to half the peak: the first rows relax the packing's residual stress
+    dropped = np.nonzero((stress < (1 - FIRST_CRACK_DROP) * running) & (running >= 0.5 * peak["ucs_kPa"]))[0]
+    end = dropped[0] if len(dropped) else len(stress)
+    crack = int(np.argmax(stress[:end]))
+    return {**peak, "strain_at_95pct_peak": float(curve["strain"][first]),
+            "first_crack_kPa": float(stress[crack]), "strain_at_first_crack": float(curve["strain"][crack])}
+
+
 def mpi_env():
     env = dict(os.environ)
     env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
@@ -149,8 +175,8 @@ def run_case(workdir, specimen, settings, geometry, nprocs=1, strain_max=STRAIN_
         raise SystemExit(f"{workdir}: exit {out.returncode}\n{out.stdout[-3000:]}")
     log = parse_log(out.stdout)
     bonds = re.findall(r"form_bonds: (\d+) bonds", out.stdout)
-    peak = strength(read_curve(workdir))
-    return {"settings": settings, "t_mu": t_mu, "dt": dt, "nprocs": nprocs, "wall_s": wall,
+    peak = peak_measures(read_curve(workdir))
+    return {"run_dir": str(workdir), "settings": settings, "t_mu": t_mu, "dt": dt, "nprocs": nprocs, "wall_s": wall,
             "loop_s": log["loop_s"], "core_s": log["loop_s"] * log["procs"],
             "steps": log["steps"], "atoms": log["atoms"],
             "atoms_initial": geometry["atoms"], "bonds_formed": int(bonds[0]) if bonds else None,
@@ -160,31 +186,55 @@ def run_case(workdir, specimen, settings, geometry, nprocs=1, strain_max=STRAIN_
             "particle_steps": log["steps"] * log["atoms"], **peak}
 
 
-def evaluate(runs, reference="reference", noise="reference, 2 ranks"):
-    """Relative errors of UCS and strain at peak against the reference, cost ratios and
-    serial throughput; adds them to each run in place."""
+def is_noise_run(name):
+    """Runs that repeat the reference with a meaningless change: 2 ranks, dt +-1 %."""
+    return name.startswith("reference, ") or name.startswith("scatter ")
+
+
+def evaluate(runs, reference="reference"):
+    """Relative errors of UCS and the strains against the reference, cost ratios and
+    serial throughput, added to each run in place. Returns the noise floor: the largest
+    |error| of the noise runs, per observable (None without noise runs)."""
     ref = runs[reference]
     for r in runs.values():
         r["error_ucs"] = (r["ucs_kPa"] - ref["ucs_kPa"]) / ref["ucs_kPa"]
         r["error_strain_at_peak"] = (r["strain_at_peak"] - ref["strain_at_peak"]) / ref["strain_at_peak"]
+        for key in ("strain_at_95pct_peak", "first_crack_kPa", "strain_at_first_crack"):
+            if key in r and key in ref:
+                r["error_" + key] = (r[key] - ref[key]) / ref[key]
         r["cost_ratio"] = r["particle_steps"] / ref["particle_steps"]
         r["particle_steps_per_core_s"] = r["particle_steps"] / r["core_s"] if r["core_s"] else None
-    floor = runs.get(noise)
-    return {"ucs": abs(floor["error_ucs"]), "strain_at_peak": abs(floor["error_strain_at_peak"])} \
-        if floor else None
+    noise = [r for n, r in runs.items() if is_noise_run(n)]
+    if not noise:
+        return None
+    return {key: max(abs(r["error_" + key]) for r in noise if "error_" + key in r)
+            for key in ("ucs", "strain_at_peak", "strain_at_95pct_peak", "first_crack_kPa",
+                        "strain_at_first_crack")
+            if any("error_" + key in r for r in noise)}
 
 
-def recommend(runs, noise_floor, tolerance=TOLERANCE, knobs=KNOBS, reference=REFERENCE):
-    """Per knob, the cheapest value whose UCS error is within max(tolerance, noise floor)
-    (strain at peak reported, not used: it jumps between teeth of the saw-tooth curve)."""
-    limit = max(tolerance, noise_floor["ucs"] if noise_floor else 0.0)
+# knobs of numerical convergence; d_mean is not one: at fixed t_mu x d the finer and coarser
+# specimens are different materials (bench/README.md), so the resolution is fixed by the
+# calibration, not chosen for cost
+CONVERGENCE_KNOBS = ("v_platen", "dt_fraction", "damping_ratio")
+MAX_DT_FRACTION = 0.2  # fix check/timestep/linear's warning: above it, dense or highly
+                       # loaded packings may go unstable even where this one did not
+
+
+def recommend(runs, tolerance=TOLERANCE, knobs=KNOBS, reference=REFERENCE,
+              observable="first_crack_kPa"):
+    """Per convergence knob, the cheapest value whose error of the observable (the
+    first-crack stress: the UCS itself scatters between teeth of the curve) is within
+    tolerance; time steps above MAX_DT_FRACTION are not recommended."""
     best = {}
-    for knob, values in knobs.items():
-        ok = [(runs[f"{knob}={v}"]["particle_steps"], v) for v in values
-              if f"{knob}={v}" in runs and abs(runs[f"{knob}={v}"]["error_ucs"]) <= limit]
+    for knob in CONVERGENCE_KNOBS:
+        ok = [(runs[f"{knob}={v}"]["particle_steps"], v) for v in knobs.get(knob, [])
+              if f"{knob}={v}" in runs and abs(runs[f"{knob}={v}"]["error_" + observable]) <= tolerance
+              and not (knob == "dt_fraction" and v > MAX_DT_FRACTION)]
         cheaper = [(c, v) for c, v in ok if c < runs["reference"]["particle_steps"]]
         best[knob] = min(cheaper)[1] if cheaper else reference[knob]
-    return {"ucs_error_limit": limit, "settings": best}
+    return {"observable": observable, "tolerance": tolerance,
+            "settings": {**reference, **best}}
 
 
 def core_hours(particles, strain_max, height, v_platen, dt, rate):
@@ -195,14 +245,17 @@ def core_hours(particles, strain_max, height, v_platen, dt, rate):
 
 
 def table(runs):
-    lines = ["| run | disks | steps | particle-steps | core-s | cost / ref | UCS (kN/m2) | UCS error "
-             "| strain at peak | error |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| run | disks | steps | particle-steps | core-s | cost / ref | UCS (kN/m2) | error "
+             "| strain at peak | error | first crack (kN/m2) | error | its strain | error |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, r in runs.items():
+        crack = (f"{r['first_crack_kPa']:.1f} | {100 * r['error_first_crack_kPa']:+.1f} % | "
+                 f"{100 * r['strain_at_first_crack']:.2f} % | {100 * r['error_strain_at_first_crack']:+.1f} %"
+                 if "error_first_crack_kPa" in r else "- | - | - | -")
         lines.append(f"| {name} | {r['atoms']} | {r['steps']:,} | {r['particle_steps']:.3g} | "
                      f"{r['core_s']:.0f} | {r['cost_ratio']:.2f} | {r['ucs_kPa']:.1f} | "
                      f"{100 * r['error_ucs']:+.1f} % | {100 * r['strain_at_peak']:.2f} % | "
-                     f"{100 * r['error_strain_at_peak']:+.1f} % |")
+                     f"{100 * r['error_strain_at_peak']:+.1f} % | {crack} |")
     return "\n".join(lines)
 
 
@@ -211,9 +264,10 @@ def plot(runs, noise_floor, path, title):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     ref = runs["reference"]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, key, label in ((axes[0], "error_ucs", "|UCS error|"),
-                           (axes[1], "error_strain_at_peak", "|error of strain at peak|")):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for ax, key, label in ((axes[0], "error_ucs", "|UCS (peak) error|"),
+                           (axes[1], "error_first_crack_kPa", "|error of first-crack stress|"),
+                           (axes[2], "error_strain_at_first_crack", "|error of strain at first crack|")):
         for knob in KNOBS:
             pts = sorted((r["particle_steps"], abs(r[key]), n.split("=", 1)[1])
                          for n, r in runs.items() if n.startswith(knob + "="))
@@ -225,9 +279,9 @@ def plot(runs, noise_floor, path, title):
             r = runs["combined"]
             ax.plot(r["particle_steps"], 100 * abs(r[key]), "k*", ms=10, label="combined")
         ax.axvline(ref["particle_steps"], color="k", ls=":", label="reference cost")
-        if noise_floor:
-            ax.axhline(100 * noise_floor["ucs" if key == "error_ucs" else "strain_at_peak"],
-                       color="grey", ls="--", label="noise floor (ref. on 2 ranks)")
+        if noise_floor and key[len("error_"):] in noise_floor:
+            ax.axhline(100 * noise_floor[key[len("error_"):]], color="grey", ls="--",
+                       label="scatter floor (ref. on 2 ranks, dt +-1 %)")
         ax.axhline(100 * TOLERANCE, color="r", ls="-.", lw=0.8, label="2 %")
         ax.set_xscale("log")
         ax.set_xlabel("cost: particle-steps")
@@ -263,29 +317,47 @@ def prepare(work, scale, d_mean_mm):
                   "height": float((y + radius).max() - (y - radius).min())}
 
 
+def run_dir_name(name):
+    return name.replace(" ", "_").replace(",", "")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scale", type=float, default=0.2, help="specimen = scale x (100 x 200 mm)")
     ap.add_argument("--workdir", default="/tmp/acc_comp")
     ap.add_argument("--jobs", type=int, default=2, help="serial runs at a time (one per core)")
-    ap.add_argument("--series", choices=("knobs", "checks"), default="knobs")
+    ap.add_argument("--series", choices=("knobs", "scatter", "checks"), default="knobs",
+                    help="scatter: adds the dt +-1 %% runs to a recorded knobs series")
     ap.add_argument("--strain-max", type=float, default=STRAIN_MAX)
     ap.add_argument("--replot", action="store_true", help="plot and tabulate the recorded JSON")
+    ap.add_argument("--rescan", action="store_true",
+                    help="re-read the recorded runs' curves from --workdir (no new runs)")
     ap.add_argument("--out", default=str(RESULTS / "accuracy_cost_compression.json"),
-                    help="JSON record; the PNG goes next to it")
+                    help="JSON record; the PNGs go next to it")
     a = ap.parse_args(argv)
     out = Path(a.out)
     record = json.loads(out.read_text()) if out.exists() else {}
-    if a.replot:
-        report(record, out.with_suffix(".png"))
-        return
     work = Path(a.workdir)
+    if a.rescan:
+        for tag, series in record.items():
+            for name, r in series["runs"].items():
+                run_dir = Path(r.get("run_dir") or work / tag / run_dir_name(name))
+                r.update(peak_measures(read_curve(run_dir)), run_dir=str(run_dir))
+        write_record(out, record)
+    if a.replot or a.rescan:
+        report(record, out)
+        return
     work.mkdir(parents=True, exist_ok=True)
     base = NOMINAL if a.series == "checks" else REFERENCE
-    plan = {"reference": base, **{f"{k}={v}": {**base, k: v} for k, vs in KNOBS.items() for v in vs}} \
-        if a.series == "knobs" else {"reference": base, **{n: {**base, **c} for n, c in CHECKS.items()}}
-    specimens = {d: prepare(work, a.scale, d) for d in sorted({s["d_mean_mm"] for s in plan.values()})}
-    tag = f"{a.series}_s{a.scale}"
+    if a.series == "knobs":
+        plan = {"reference": base, **{f"{k}={v}": {**base, k: v} for k, vs in KNOBS.items() for v in vs}}
+    elif a.series == "scatter":
+        plan = {n: {**base, **c} for n, c in SCATTER.items()}
+    else:
+        plan = {"reference": base, **{n: {**base, **c} for n, c in CHECKS.items()}}
+    specimens = {d: prepare(work, a.scale, d)
+                 for d in sorted({s["d_mean_mm"] for s in plan.values()} | {1.0})}
+    tag = f"{'checks' if a.series == 'checks' else 'knobs'}_s{a.scale}"
     # the case includes ../common/*.in relative to each run folder
     (work / tag).mkdir(exist_ok=True)
     if not (work / tag / "common").exists():
@@ -294,8 +366,7 @@ def main(argv=None):
     def one(item, nprocs=1):
         name, settings = item
         spec, geometry = specimens[settings["d_mean_mm"]]
-        r = run_case(work / tag / name.replace(" ", "_").replace(",", ""), spec, settings,
-                     geometry, nprocs, a.strain_max)
+        r = run_case(work / tag / run_dir_name(name), spec, settings, geometry, nprocs, a.strain_max)
         print(f"{name}: UCS {r['ucs_kPa']:.1f} kN/m2 at {100 * r['strain_at_peak']:.2f} %, "
               f"{r['steps']} steps, {r['core_s']:.0f} core-s", flush=True)
         return name, r
@@ -309,27 +380,62 @@ def main(argv=None):
     # longest first, so that the last runs do not leave a core idle
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
         done = dict(pool.map(one, sorted(plan.items(), key=expected_cost, reverse=True)))
-    runs = {name: done[name] for name in plan}
-    runs["reference, 2 ranks"] = one(("reference, 2 ranks", base), nprocs=2)[1]
-    series = {"scale": a.scale, "strain_max": a.strain_max, "t_mu_at_1mm": T_MU_AT_1MM,
-              "reference": base, "dt_crit": {str(d): g["dt_crit"] for d, (_, g) in specimens.items()},
-              "height_m": specimens[1.0][1]["height"], "runs": runs}
+    if a.series == "scatter":
+        series = record[tag]
+        series["runs"].update(done)
+        runs = series["runs"]
+    else:
+        runs = {name: done[name] for name in plan}
+        runs["reference, 2 ranks"] = one(("reference, 2 ranks", base), nprocs=2)[1]
+        series = {"scale": a.scale, "strain_max": a.strain_max, "t_mu_at_1mm": T_MU_AT_1MM,
+                  "reference": base,
+                  "dt_crit": {str(d): g["dt_crit"] for d, (_, g) in specimens.items()},
+                  "height_m": specimens[1.0][1]["height"], "runs": runs}
     floor = evaluate(runs)
-    if a.series == "knobs":
-        best = recommend(runs, floor)
+    if a.series != "checks":
+        best = recommend(runs)
         combined = {k: best["settings"][k] for k in REFERENCE}
-        if combined != REFERENCE:
+        if combined != REFERENCE and runs.get("combined", {}).get("settings") != combined:
             runs["combined"] = one(("combined", combined))[1]
             evaluate(runs)
         series["recommendation"] = best
     series["noise_floor"] = floor
     record[tag] = series
+    write_record(out, record)
+    report(record, out)
+
+
+def write_record(out, record):
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(record, indent=2) + "\n")
-    report(record, out.with_suffix(".png"))
 
 
-def report(record, png):
+def plot_curves(series, path):
+    """Stress-strain curves of every run, one panel per knob, the reference in each."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    runs = series["runs"]
+    fig, axes = plt.subplots(1, len(KNOBS) + 1, figsize=(4 * (len(KNOBS) + 1), 3.6), sharey=True)
+    groups = [(k, [n for n in runs if n.startswith(k + "=")]) for k in KNOBS] + \
+        [("noise and combined", [n for n in runs if is_noise_run(n) or n == "combined"])]
+    for ax, (title, names) in zip(axes, groups):
+        for name in ["reference"] + names:
+            curve = read_curve(runs[name]["run_dir"])
+            ax.plot(100 * curve["strain"], curve["stress_kPa"], lw=0.8 if name != "reference" else 1.6,
+                    color="k" if name == "reference" else None, label=name.split("=")[-1])
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("axial strain (%)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("axial stress (kN/m$^2$)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def report(record, out):
+    """Tables on stdout; error-against-cost and curve PNGs of the knobs series next to out."""
     for tag, series in record.items():
         if not isinstance(series, dict) or "runs" not in series:
             continue
@@ -338,7 +444,9 @@ def report(record, png):
         print(table(series["runs"]))
         if tag.startswith("knobs"):
             ref = series["runs"]["reference"]
-            plot(series["runs"], floor, png,
+            if all(Path(r.get("run_dir", "")).is_dir() for r in series["runs"].values()):
+                plot_curves(series, out.with_name(out.stem + "_curves.png"))
+            plot(series["runs"], floor, out.with_suffix(".png"),
                  f"2D compression, {series['scale'] * 100:.0f} x {series['scale'] * 200:.0f} mm, "
                  f"{ref['atoms']} disks, t_mu = {series['t_mu_at_1mm']:.0f} N x d/1 mm; reference "
                  + ", ".join(f"{k} {v}" for k, v in series["reference"].items()))

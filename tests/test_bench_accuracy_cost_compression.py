@@ -6,6 +6,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
@@ -50,40 +51,54 @@ Loop time of 1.5 on 2 procs for 100 steps with 843 atoms
 
 
 def synthetic_runs():
-    def run(ucs, strain, psteps, core_s=10.0):
-        return {"ucs_kPa": ucs, "strain_at_peak": strain, "particle_steps": psteps,
-                "core_s": core_s}
-    return {"reference": run(200.0, 0.010, 1000),
-            "v_platen=0.01": run(203.0, 0.011, 500),      # +1.5 %
-            "v_platen=0.02": run(190.0, 0.012, 250),      # -5 %
-            "dt_fraction=0.1": run(199.0, 0.010, 500),    # -0.5 %
-            "dt_fraction=0.2": run(197.0, 0.010, 250),    # -1.5 %
-            "damping_ratio=0.1": run(230.0, 0.010, 1000),
-            "reference, 2 ranks": run(201.0, 0.0105, 1000, 20.0)}
+    def run(ucs, crack, psteps, core_s=10.0):
+        return {"ucs_kPa": ucs, "strain_at_peak": 0.01, "first_crack_kPa": crack,
+                "strain_at_first_crack": 0.005, "particle_steps": psteps, "core_s": core_s}
+    return {"reference": run(200.0, 180.0, 1000),
+            "v_platen=0.01": run(203.0, 181.8, 500),      # crack +1 %
+            "v_platen=0.02": run(190.0, 171.0, 250),      # crack -5 %
+            "dt_fraction=0.1": run(199.0, 180.0, 500),
+            "dt_fraction=0.2": run(197.0, 179.0, 250),
+            "dt_fraction=0.4": run(201.0, 180.0, 125),    # within, but above MAX_DT_FRACTION
+            "damping_ratio=0.1": run(230.0, 180.0, 1000),
+            "d_mean_mm=1.4": run(200.0, 180.0, 100),      # a material change, never chosen
+            "reference, 2 ranks": run(201.0, 180.0, 1000, 20.0),
+            "scatter dt_fraction=0.0505": run(192.0, 180.0, 990)}
 
 
 def test_evaluate_gives_relative_errors_cost_ratios_and_the_noise_floor():
     runs = synthetic_runs()
     floor = bench.evaluate(runs)
-    assert floor == pytest.approx({"ucs": 0.005, "strain_at_peak": 0.05})
+    # the floor is the largest |error| of the noise runs (2 ranks, dt +-1 %)
+    assert floor["ucs"] == pytest.approx(0.04) and floor["first_crack_kPa"] == 0.0
     assert runs["v_platen=0.02"]["error_ucs"] == pytest.approx(-0.05)
-    assert runs["v_platen=0.01"]["error_strain_at_peak"] == pytest.approx(0.1)
+    assert runs["v_platen=0.01"]["error_first_crack_kPa"] == pytest.approx(0.01)
     assert runs["dt_fraction=0.2"]["cost_ratio"] == 0.25
     assert runs["reference, 2 ranks"]["particle_steps_per_core_s"] == 50.0
 
 
-def test_recommend_takes_the_cheapest_value_within_the_limit():
+def test_recommend_takes_the_cheapest_converged_value():
     runs = synthetic_runs()
-    knobs = {"v_platen": [0.01, 0.02], "dt_fraction": [0.1, 0.2], "damping_ratio": [0.1]}
-    reference = {"v_platen": 0.005, "dt_fraction": 0.05, "damping_ratio": 0.05}
-    floor = bench.evaluate(runs)
-    best = bench.recommend(runs, floor, 0.02, knobs, reference)
-    # v 0.02 is 5 % off; dt 0.2 is within 2 %; damping costs nothing, so it keeps the reference
-    assert best == {"ucs_error_limit": 0.02,
-                    "settings": {"v_platen": 0.01, "dt_fraction": 0.2, "damping_ratio": 0.05}}
-    # a noise floor above the tolerance is the limit instead
-    best = bench.recommend(runs, {"ucs": 0.06, "strain_at_peak": 0.0}, 0.02, knobs, reference)
-    assert best["ucs_error_limit"] == 0.06 and best["settings"]["v_platen"] == 0.02
+    bench.evaluate(runs)
+    knobs = {"v_platen": [0.01, 0.02], "dt_fraction": [0.1, 0.2, 0.4], "damping_ratio": [0.1],
+             "d_mean_mm": [1.4]}
+    reference = {"v_platen": 0.005, "dt_fraction": 0.05, "damping_ratio": 0.05, "d_mean_mm": 1.0}
+    best = bench.recommend(runs, 0.02, knobs, reference)
+    # v 0.02 is 5 % off; dt 0.4 is capped at 0.2; damping costs nothing and d_mean is the material
+    assert best["settings"] == {"v_platen": 0.01, "dt_fraction": 0.2, "damping_ratio": 0.05,
+                                "d_mean_mm": 1.0}
+    assert bench.recommend(runs, 0.06, knobs, reference)["settings"]["v_platen"] == 0.02
+
+
+def test_first_crack_and_peak_of_a_saw_tooth():
+    strain = np.linspace(0, 0.03, 31)
+    # residual-stress transient, rise to a first crack at 1 %, a higher tooth at 2 %
+    stress = np.array([5, 2] + [20 * k for k in range(2, 11)] + [150, 160, 170, 180, 190, 200,
+                      210, 220, 230, 240, 100, 90, 80, 70, 60, 50, 40, 30, 20, 10])
+    m = bench.peak_measures({"strain": strain, "stress_kPa": stress.astype(float)})
+    assert m["ucs_kPa"] == 240 and m["strain_at_peak"] == pytest.approx(0.02)
+    assert m["first_crack_kPa"] == 200 and m["strain_at_first_crack"] == pytest.approx(0.010)
+    assert m["strain_at_95pct_peak"] == pytest.approx(0.019)
 
 
 def test_core_hours_from_a_measured_rate():
