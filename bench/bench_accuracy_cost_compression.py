@@ -244,6 +244,29 @@ def core_hours(particles, strain_max, height, v_platen, dt, rate):
             "core_hours": particles * steps / rate / 3600.0}
 
 
+FULL_SCALE = {"particles": 21129, "height_m": 0.2, "strain_max": 0.02}  # 100 x 200 mm, seed 1
+
+
+def extrapolate(series, full=FULL_SCALE):
+    """Core-hours of one full-scale run (100 x 200 mm to 2 % strain) at the reference, the
+    scene's nominal and the recommended settings, from the median serial throughput of the
+    1 mm runs of this series (particle-steps per core-second). The speed knob carries over
+    to the full height: the wave crossings per unit strain, c / (2 v), do not depend on H."""
+    rates = [r["particle_steps_per_core_s"] for r in series["runs"].values()
+             if r["nprocs"] == 1 and r["settings"]["d_mean_mm"] == 1.0]
+    rate = float(np.median(rates))
+    dt_crit = series["dt_crit"]["1.0"]
+    settings = {"reference": series["reference"], "nominal": NOMINAL}
+    if "recommendation" in series:
+        settings["recommended"] = series["recommendation"]["settings"]
+    out = {"rate_particle_steps_per_core_s": rate, "rates_min_max": [min(rates), max(rates)], **full}
+    for name, st in settings.items():
+        out[name] = {"v_platen": st["v_platen"], "dt": st["dt_fraction"] * dt_crit,
+                     **core_hours(full["particles"], full["strain_max"], full["height_m"],
+                                  st["v_platen"], st["dt_fraction"] * dt_crit, rate)}
+    return out
+
+
 def table(runs):
     lines = ["| run | disks | steps | particle-steps | core-s | cost / ref | UCS (kN/m2) | error "
              "| strain at peak | error | first crack (kN/m2) | error | its strain | error |",
@@ -343,9 +366,9 @@ def main(argv=None):
             for name, r in series["runs"].items():
                 run_dir = Path(r.get("run_dir") or work / tag / run_dir_name(name))
                 r.update(peak_measures(read_curve(run_dir)), run_dir=str(run_dir))
-        write_record(out, record)
     if a.replot or a.rescan:
         report(record, out)
+        write_record(out, record)
         return
     work.mkdir(parents=True, exist_ok=True)
     base = NOMINAL if a.series == "checks" else REFERENCE
@@ -401,8 +424,8 @@ def main(argv=None):
         series["recommendation"] = best
     series["noise_floor"] = floor
     record[tag] = series
-    write_record(out, record)
     report(record, out)
+    write_record(out, record)
 
 
 def write_record(out, record):
@@ -450,7 +473,10 @@ def report(record, out):
                  f"2D compression, {series['scale'] * 100:.0f} x {series['scale'] * 200:.0f} mm, "
                  f"{ref['atoms']} disks, t_mu = {series['t_mu_at_1mm']:.0f} N x d/1 mm; reference "
                  + ", ".join(f"{k} {v}" for k, v in series["reference"].items()))
-            print("recommendation:", series.get("recommendation"))
+            series["recommendation"] = recommend(series["runs"])
+            print("recommendation:", series["recommendation"])
+            series["full_scale"] = extrapolate(series)
+            print("full scale:", json.dumps(series["full_scale"], indent=1))
 
 
 if __name__ == "__main__":

@@ -132,3 +132,16 @@ def test_tiny_study_end_to_end(tmp_path, liggghts_bin, monkeypatch):
     assert runs["v_platen=0.01"]["steps"] * 2 == pytest.approx(ref["steps"], abs=2)
     assert ref["error_ucs"] == 0.0 and runs["reference, 2 ranks"]["nprocs"] == 2
     assert (tmp_path / "acc.png").stat().st_size > 10_000
+
+
+def test_extrapolation_to_the_full_specimen_uses_the_median_serial_rate():
+    def run(d, nprocs, rate):
+        return {"settings": {"d_mean_mm": d}, "nprocs": nprocs, "particle_steps_per_core_s": rate}
+    series = {"runs": {"a": run(1.0, 1, 2e6), "b": run(1.0, 1, 3e6), "c": run(1.0, 1, 4e6),
+                       "d": run(0.7, 1, 9e6), "e": run(1.0, 2, 9e6)},
+              "dt_crit": {"1.0": 5e-6}, "reference": bench.REFERENCE}
+    full = bench.extrapolate(series)
+    assert full["rate_particle_steps_per_core_s"] == 3e6
+    # nominal: 2 % of 200 mm at 2 x 0.01 m/s, dt = 0.1 x 5e-6 s: 400,000 steps
+    assert full["nominal"]["steps"] == 400_000
+    assert full["nominal"]["core_hours"] == pytest.approx(21129 * 4e5 / 3e6 / 3600)
