@@ -307,6 +307,8 @@ def plot(runs, noise_floor, path, title):
                        label="scatter floor (ref. on 2 ranks, dt +-1 %)")
         ax.axhline(100 * TOLERANCE, color="r", ls="-.", lw=0.8, label="2 %")
         ax.set_xscale("log")
+        # symmetric log: the 0 % of the converged knobs and the 30 % of the resolution both show
+        ax.set_yscale("symlog", linthresh=1.0)
         ax.set_xlabel("cost: particle-steps")
         ax.set_ylabel(label + " (%)")
         ax.legend(fontsize=7)
