@@ -309,6 +309,7 @@ def plot(runs, noise_floor, path, title):
         ax.set_xscale("log")
         # symmetric log: the 0 % of the converged knobs and the 30 % of the resolution both show
         ax.set_yscale("symlog", linthresh=1.0)
+        ax.set_ylim(bottom=0)
         ax.set_xlabel("cost: particle-steps")
         ax.set_ylabel(label + " (%)")
         ax.legend(fontsize=7)
