@@ -264,6 +264,8 @@ def extrapolate(series, full=FULL_SCALE):
         out[name] = {"v_platen": st["v_platen"], "dt": st["dt_fraction"] * dt_crit,
                      **core_hours(full["particles"], full["strain_max"], full["height_m"],
                                   st["v_platen"], st["dt_fraction"] * dt_crit, rate)}
+        # the slowest run shared its core: an upper bound
+        out[name]["core_hours_at_min_rate"] = out[name]["core_hours"] * rate / min(rates)
     return out
 
 
