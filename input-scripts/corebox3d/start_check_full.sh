@@ -49,6 +49,7 @@ start=$(date +%s.%N)
   -var core_radius "$radius" -var core_length "$length" -var d_mean "$d_mean" \
   -var stop_step "$stop_step" -var checkpoint_every "$checkpoint_every" \
   -var thermo_every 100 -var output_every 100 ${VARS:-} > screen.txt 2>&1)
+cp "$out/run/screen.txt" "$out/start_check_screen.txt"
 end=$(date +%s.%N)
 $py - "$out" "$start" "$end" "$stop_step" <<'EOF'
 import json, re, sys
