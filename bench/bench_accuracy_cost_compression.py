@@ -62,6 +62,11 @@ KNOBS = {
 # issue 5's checks at the scene's nominal settings (dt 5e-7 s is 0.098 dt_crit)
 NOMINAL = {"v_platen": 0.01, "dt_fraction": 0.1, "damping_ratio": 0.05, "d_mean_mm": 1.0}
 CHECKS = {"half damping": {"damping_ratio": 0.025}, "half speed": {"v_platen": 0.005}}
+# checks-scatter: the nominal run and the half-speed run again with dt changed by +-1 %, to
+# tell a change of the peak by the speed from the crack-path lottery
+CHECKS_SCATTER = {**{f"scatter dt_fraction={f}": {"dt_fraction": f} for f in (0.099, 0.101)},
+                  **{f"half speed, dt_fraction={f}": {"v_platen": 0.005, "dt_fraction": f}
+                     for f in (0.099, 0.101)}}
 # the reference with its time step changed by +-1 %: an integration error far below any knob's,
 # but unlike round-off it changes the contact forces enough to move the crack paths. The
 # spread of these runs (and of the reference on 2 ranks) is the scatter floor.
@@ -354,8 +359,9 @@ def main(argv=None):
     ap.add_argument("--scale", type=float, default=0.2, help="specimen = scale x (100 x 200 mm)")
     ap.add_argument("--workdir", default="/tmp/acc_comp")
     ap.add_argument("--jobs", type=int, default=2, help="serial runs at a time (one per core)")
-    ap.add_argument("--series", choices=("knobs", "scatter", "checks"), default="knobs",
-                    help="scatter: adds the dt +-1 %% runs to a recorded knobs series")
+    ap.add_argument("--series", choices=("knobs", "scatter", "checks", "checks-scatter"),
+                    default="knobs", help="scatter, checks-scatter: add the dt +-1 %% runs to a "
+                    "recorded knobs or checks series")
     ap.add_argument("--strain-max", type=float, default=STRAIN_MAX)
     ap.add_argument("--replot", action="store_true", help="plot and tabulate the recorded JSON")
     ap.add_argument("--rescan", action="store_true",
@@ -376,16 +382,18 @@ def main(argv=None):
         write_record(out, record)
         return
     work.mkdir(parents=True, exist_ok=True)
-    base = NOMINAL if a.series == "checks" else REFERENCE
+    base = NOMINAL if a.series.startswith("checks") else REFERENCE
     if a.series == "knobs":
         plan = {"reference": base, **{f"{k}={v}": {**base, k: v} for k, vs in KNOBS.items() for v in vs}}
     elif a.series == "scatter":
         plan = {n: {**base, **c} for n, c in SCATTER.items()}
+    elif a.series == "checks-scatter":
+        plan = {n: {**base, **c} for n, c in CHECKS_SCATTER.items()}
     else:
         plan = {"reference": base, **{n: {**base, **c} for n, c in CHECKS.items()}}
     specimens = {d: prepare(work, a.scale, d)
                  for d in sorted({s["d_mean_mm"] for s in plan.values()} | {1.0})}
-    tag = f"{'checks' if a.series == 'checks' else 'knobs'}_s{a.scale}"
+    tag = f"{'checks' if a.series.startswith('checks') else 'knobs'}_s{a.scale}"
     # the case includes ../common/*.in relative to each run folder
     (work / tag).mkdir(exist_ok=True)
     if not (work / tag / "common").exists():
@@ -408,7 +416,7 @@ def main(argv=None):
     # longest first, so that the last runs do not leave a core idle
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
         done = dict(pool.map(one, sorted(plan.items(), key=expected_cost, reverse=True)))
-    if a.series == "scatter":
+    if a.series in ("scatter", "checks-scatter"):
         series = record[tag]
         series["runs"].update(done)
         runs = series["runs"]
@@ -420,7 +428,7 @@ def main(argv=None):
                   "dt_crit": {str(d): g["dt_crit"] for d, (_, g) in specimens.items()},
                   "height_m": specimens[1.0][1]["height"], "runs": runs}
     floor = evaluate(runs)
-    if a.series != "checks":
+    if tag.startswith("knobs"):
         best = recommend(runs)
         combined = {k: best["settings"][k] for k in REFERENCE}
         if combined != REFERENCE and runs.get("combined", {}).get("settings") != combined:
