@@ -143,16 +143,18 @@ def plot(runs, path):
                            (axes[1], "worst_error", "worst |error|: intact, per-phase breaks, area")):
         value = (lambda r: abs(r["error"][key])) if key != "worst_error" else (lambda r: r[key])
         for knob, values in KNOBS.items():
-            names = sorted([f"{knob}={v:g}" for v in values] + ["nominal"],
-                           key=lambda n: runs[n]["loop_s"])
-            names = [n for n in names if n in runs and n != REFERENCE_NAME]
-            ax.plot([runs[n]["loop_s"] / 60 for n in names], [value(runs[n]) for n in names], "o-", label=knob)
-        ax.plot([nom["loop_s"] / 60], [value(nom)], "ks", label="nominal (S = 50)")
+            names = [n for n in [f"{knob}={v:g}" for v in values] + ["nominal"]
+                     if n in runs and n != REFERENCE_NAME]
+            names.sort(key=lambda n: runs[n]["particle_steps"])
+            ax.plot([runs[n]["particle_steps"] / 1e9 for n in names], [value(runs[n]) for n in names], "o-",
+                    label=knob)
+        ax.plot([nom["particle_steps"] / 1e9], [value(nom)], "ks", label="nominal (S = 50)")
         ax.axhline(TARGET, color="grey", ls="--", lw=0.8, label="2 % target")
-        ax.axvline(runs[REFERENCE_NAME]["loop_s"] / 60, color="k", ls=":", label="reference cost (S = 20)")
+        ax.axvline(runs[REFERENCE_NAME]["particle_steps"] / 1e9, color="k", ls=":", label="reference cost (S = 20)")
         ax.set_xscale("log")
         ax.set_yscale("symlog", linthresh=1e-3)
-        ax.set_xlabel("loop time on 2 ranks, min")
+        # particle-steps, not wall time: this machine's cores were shared while the runs ran
+        ax.set_xlabel("cost: particle-steps (1e9)")
         ax.set_ylabel(label)
         ax.legend(fontsize=7)
     fig.suptitle(f"Reduced 2D slaking, 100 x 100 mm, {nom['atoms']} disks, t_mu = {T_MU:g} N: "
@@ -162,14 +164,14 @@ def plot(runs, path):
 
 
 def table(runs):
-    rows = ["| run | particles | steps | loop min (2 ranks) | cost / nominal | intact fraction | error | "
-            "breaks per phase c1 sw / c1 sh / c2 sw / c2 sh | area change | error |",
+    rows = ["| run | particles | steps | particle-steps / nominal | loop min (2 ranks, shared machine) | "
+            "intact fraction | error | breaks per phase c1 sw / c1 sh / c2 sw / c2 sh | area change | error |",
             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     nom = runs["nominal"]
-    for n, r in sorted(runs.items(), key=lambda kv: kv[1]["loop_s"]):
+    for n, r in sorted(runs.items(), key=lambda kv: kv[1]["particle_steps"]):
         phases = " / ".join(f"{b:.3f}" for b in r["broken_per_phase"])
-        rows.append(f"| {n} | {r['atoms']} | {r['steps']:,} | {r['loop_s'] / 60:.1f} | "
-                    f"{r['loop_s'] / nom['loop_s']:.2f} | {r['intact_fraction']:.3f} | "
+        rows.append(f"| {n} | {r['atoms']} | {r['steps']:,} | {r['particle_steps'] / nom['particle_steps']:.2f} | "
+                    f"{r['loop_s'] / 60:.1f} | {r['intact_fraction']:.3f} | "
                     f"{r['error']['intact_fraction']:+.3f} | {phases} | {r['area_change']:+.3f} | "
                     f"{r['error']['area_change']:+.3f} |")
     return "\n".join(rows)
