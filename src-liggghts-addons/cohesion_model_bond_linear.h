@@ -4,18 +4,22 @@
 
     cohesion bond/linear: the linear contact bond (tensile strength t_mu,
     shear strength c_mu, Mohr-Coulomb envelope) for
-      pair_style gran model hooke/stiffness tangential history cohesion bond/linear
+      pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear
 
     Where the bonded shear spring lives: in this model's own history slots
     (bond_shear_*). While a bond is intact this model owns the elastic shear
-    force and the stock tangential spring is held at zero (its slots are set
-    so that its own increment lands on 0), so tangential history only adds its
-    viscous damping. Stock tangential history cannot carry a bond: it caps at
-    mu*|Fn| and forgets its spring at a gap. An unbonded or broken contact never
-    touches the stock slots, so it is exactly stock tangential history. On a
-    shear break in compression the capped bond spring is handed to the stock
-    slots. The stock slots follow this model's slots in the history (the
-    cohesion model is constructed right before the tangential one).
+    force; the tangential model adds only its viscous damping. Stock
+    tangential history cannot carry a bond: it caps at mu*|Fn| and forgets its
+    spring at a gap. With tangential bond/history (tangential_model_bond_history.h)
+    the tangential model skips the stock spring of intact bonds. With stock
+    tangential history (also accepted: same physics, bit for bit, but slower)
+    this model holds the stock spring at zero (its slots are set so that its
+    own increment lands on 0), so that it only adds damping. An unbonded or
+    broken contact never touches the stock slots, so it is exactly stock
+    tangential history. On a shear break in compression the capped bond spring
+    is handed to the stock slots. The stock slots follow this model's slots in
+    the history (the cohesion model is constructed right before the tangential
+    one).
 
     Bonds form only through the form_bonds command (bond_linear_formation.h).
     Physics: bond_envelope_kernel.h. Docs: docs/cohesion_bond_linear.txt.
@@ -78,7 +82,7 @@ namespace ContactModels {
       cmb(c), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
-      absolute_damping(false), tangential_damping(true),
+      absolute_damping(false), tangential_damping(true), holds_stock_spring(false),
       fix_events(NULL), fix_phase(NULL),
       request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
     {
@@ -123,10 +127,12 @@ namespace ContactModels {
       if (cmb->is_wall()) return;  // walls are never bonded: nothing to read
 
       PairGran *pg = dynamic_cast<PairGran*>(force->pair);
+      holds_stock_spring = pg && pg->contact_match("tangential", "history");
       if (!pg || !pg->contact_match("normal", "hooke/stiffness") ||
-          !pg->contact_match("tangential", "history"))
-        error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential history' "
-                   "(the paper's linear springs)");
+          !(holds_stock_spring || pg->contact_match("tangential", "bond/history")))
+        error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential "
+                   "bond/history' (the paper's linear springs; 'tangential history' also works, "
+                   "slower)");
 
       registry.registerProperty("bondTensileStrength", &MODEL_PARAMS::createBondTensileStrength);
       registry.registerProperty("bondShearStrength", &MODEL_PARAMS::createBondShearStrength);
@@ -264,10 +270,12 @@ namespace ContactModels {
       if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
-        // stock spring: its own increment of this step brings it to exactly 0
-        tangential_shear[0] = -sidata.vtr1*dt;
-        tangential_shear[1] = -sidata.vtr2*dt;
-        tangential_shear[2] = -sidata.vtr3*dt;
+        if (holds_stock_spring) {
+          // stock spring: its own increment of this step brings it to exactly 0
+          tangential_shear[0] = -sidata.vtr1*dt;
+          tangential_shear[1] = -sidata.vtr2*dt;
+          tangential_shear[2] = -sidata.vtr3*dt;
+        }
       }
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
@@ -374,6 +382,7 @@ namespace ContactModels {
     bool envelope_cutoff, envelope_slip;
     double gap_tolerance;
     bool absolute_damping, tangential_damping;
+    bool holds_stock_spring;  // tangential history, not bond/history: see the header
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;

@@ -32,7 +32,7 @@ void FormBonds::command(int narg, char ** /*arg*/)
   PairGran *pg = force->pair ? dynamic_cast<PairGran*>(force->pair) : NULL;
   if (!pg || !pg->contact_match("cohesion", "bond/linear"))
     error->all(FLERR, "form_bonds needs a bond-capable pair style: define 'pair_style gran "
-               "model hooke/stiffness tangential history cohesion bond/linear ...' first");
+               "model hooke/stiffness tangential bond/history cohesion bond/linear ...' first");
 
   // The pair style creates the per-atom event counts (bondEvents) at its first init,
   // and LIGGGHTS sets a new fix's defaults after the setup force evaluation: give it

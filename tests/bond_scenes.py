@@ -31,8 +31,11 @@ def properties(t_mu=100.0, c_mu=50.0, mu=MU, kn=KN, kt=KT, b=0.1, gamman=0.0, ga
     return text + extra
 
 
-def pair_style(cohesion="bond/linear", rolling="bond/width", settings=""):
-    return (f"pair_style gran model hooke/stiffness tangential history cohesion {cohesion} "
+def pair_style(cohesion="bond/linear", rolling="bond/width", settings="", tangential=None):
+    """tangential: bond/history with the bond model, stock history without it."""
+    if tangential is None:
+        tangential = "bond/history" if cohesion == "bond/linear" else "history"
+    return (f"pair_style gran model hooke/stiffness tangential {tangential} cohesion {cohesion} "
             f"rolling_friction {rolling} {settings}\npair_coeff * *\n")
 
 

@@ -377,7 +377,7 @@ set atom * diameter {D} density {sc.RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0
 {sc.properties()}{sc.pair_style()}timestep 1e-9
-fix floor all wall/gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
+fix floor all wall/gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
 fix integr all nve/sphere
 form_bonds
 compute bs all bond/stats

@@ -73,7 +73,7 @@ set atom * diameter {D} density {RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0 {f"contact_distance_factor {cdf}" if cdf else ""}
 {props}
-pair_style gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width
+pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width
 pair_coeff * *
 timestep {dt!r}
 fix integr all nve/sphere

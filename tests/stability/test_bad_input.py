@@ -9,7 +9,7 @@ import pytest
 
 SWELL = "fix sw all swell/shrink alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1"
 DTCHECK = "fix dtcheck all check/timestep/linear every 10"
-PAIR = ("pair_style gran model hooke/stiffness tangential history cohesion bond/linear "
+PAIR = ("pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear "
         "rolling_friction bond/width")
 
 BASE = f"""units si

@@ -37,7 +37,7 @@ def script(neigh="delay 0 every 1 check yes", steps=STEPS, swell_steps=STEPS, ou
         f"fix w{a}{i} all wall/gran model hooke/stiffness tangential history primitive type 1 "
         f"{a}plane {pos}" for a in "xyz" for i, pos in enumerate((0, L)))
     T_sw = swell_steps * DT
-    cohesion = "cohesion bond/linear" if bonded else ""
+    law = "tangential bond/history cohesion bond/linear" if bonded else "tangential history"
     bond_props = ("fix tmu all property/global bondTensileStrength peratomtypepair 1 1.0\n"
                   "fix cmu all property/global bondShearStrength peratomtypepair 1 1.0\n"
                   if bonded else "")
@@ -56,7 +56,7 @@ fix kt all property/global kt peratomtypepair 1 {0.25 * KN}
 fix gn all property/global gamman peratomtypepair 1 2e4
 fix gt all property/global gammat peratomtypepair 1 0.0
 fix mu all property/global coefficientFriction peratomtypepair 1 0.5
-{bond_props}pair_style gran model hooke/stiffness tangential history {cohesion}
+{bond_props}pair_style gran model hooke/stiffness {law}
 pair_coeff * *
 {chr(10).join(atoms)}
 set group all diameter {D0} density {RHO}

@@ -56,7 +56,7 @@ set atom * diameter {ls.D} density {ls.RHO}
                             ("coefficientFriction", 0.5), ("bondTensileStrength", 2.0),
                             ("bondShearStrength", 1.0), ("rollingWidthRatio", 0.1)))
     body = props + """
-pair_style gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width
+pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width
 pair_coeff * *
 timestep 1e-8
 fix integr all nve/sphere
