@@ -3,10 +3,16 @@
 One dense periodic packing (simple cubic, overlap 1e-7 m) under small random velocities,
 run with: (A) stock hooke/stiffness tangential history; (B) ours, every bond intact;
 (C) ours, every bond broken; (D) ours, no bond formed; (E) stock cohesion sjkr +
-rolling_friction epsd2; (F) bond/linear with rolling off, no bond formed. All on our binary (same compiler and flags), serial, runs
-alternating A B C D E A B C D E ..., reporting the median ratio of loop times to A.
+rolling_friction epsd2; (F) bond/linear with rolling off, no bond formed; (G) bond/linear
+with rolling off, every bond intact; (H) = B with stock tangential history instead of
+tangential bond/history (the same physics; the law as it was before bond/history). Ours use
+tangential bond/history unless said otherwise. All on our binary (same compiler and
+flags), serial, runs alternating A B C ... A B C ..., reporting the median ratio of loop
+times to A.
 
-Usage: /usr/bin/python3 bench/bench_bond_law.py [--n 16] [--steps 2000] [--reps 5]
+Usage: /usr/bin/python3 bench/bench_bond_law.py [--n 16] [--steps 2000] [--reps 5] [--configs ABG]
+       /usr/bin/python3 bench/bench_bond_law.py --script G --n 10 --steps 300 > in.G
+(--script prints one contestant's input script, e.g. to profile it under callgrind.)
 """
 import argparse
 import json
@@ -37,12 +43,14 @@ fix ced all property/global cohesionEnergyDensity peratomtypepair 1 1e5
 fix crf all property/global coefficientRollingFriction peratomtypepair 1 0.2
 """
     models = {
-        "A": "cohesion off rolling_friction off",
-        "B": "cohesion bond/linear rolling_friction bond/width",
-        "C": "cohesion bond/linear rolling_friction bond/width",
-        "D": "cohesion bond/linear rolling_friction bond/width",
-        "E": "cohesion sjkr rolling_friction epsd2",
-        "F": "cohesion bond/linear rolling_friction off",
+        "A": "tangential history cohesion off rolling_friction off",
+        "B": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+        "C": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+        "D": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+        "E": "tangential history cohesion sjkr rolling_friction epsd2",
+        "F": "tangential bond/history cohesion bond/linear rolling_friction off",
+        "G": "tangential bond/history cohesion bond/linear rolling_friction off",
+        "H": "tangential history cohesion bond/linear rolling_friction bond/width",
     }
     t = 1.0 if config == "C" else 1e4
     text = f"""units si
@@ -58,7 +66,7 @@ create_atoms 1 region box
 set atom * diameter {D} density {RHO}
 neighbor 1e-4 bin
 neigh_modify delay 0 contact_distance_factor 1.01
-{props.format(t=t)}pair_style gran model hooke/stiffness tangential history {models[config]}
+{props.format(t=t)}pair_style gran model hooke/stiffness {models[config]}
 pair_coeff * *
 timestep 5e-8
 fix integr all nve/sphere
@@ -66,7 +74,7 @@ variable vx atom 0.01*sin(7919*x+104729*y+1299709*z)
 variable vy atom 0.01*sin(15485863*x+32452843*y+49979687*z)
 velocity all set v_vx v_vy 0.0
 """
-    if config in "BC":
+    if config in "BCGH":
         text += "form_bonds\n"
     if config == "C":
         # open every contact to a 1e-6 m gap (beyond t_mu/kn = 1e-8 m, inside the contact
@@ -74,7 +82,7 @@ velocity all set v_vx v_vy 0.0
         text += ("change_box all x scale 1.001 y scale 1.001 z scale 1.001 remap\nrun 1\n"
                  "change_box all x scale 0.999000999000999 y scale 0.999000999000999 "
                  "z scale 0.999000999000999 remap\n")
-    if config in "BCDF":
+    if config in "BCDFGH":
         text += "compute bs all bond/stats\nthermo_style custom step ke c_bs[1] c_bs[2] c_bs[6]\n"
     text += f"thermo {steps}\nrun {steps}\n"
     return text
@@ -91,18 +99,24 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--json", default="", help="also write the raw loop times here")
+    ap.add_argument("--configs", default="ABCDEFGH", help="contestants to run (A is the reference)")
+    ap.add_argument("--script", default="", help="print this contestant's input script and exit")
     args = ap.parse_args()
-    configs = "ABCDEF"
+    if args.script:
+        print(script(args.script, args.n, args.steps), end="")
+        return
+    configs = args.configs if "A" in args.configs else "A" + args.configs
     times = {c: [] for c in configs}
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(args.reps):
             for c in configs:
                 run = harness.run(script(c, args.n, args.steps), Path(tmp) / f"{c}{rep}")
-                if c in "BCDF":
+                if c in "BCDFGH":
                     last = run.last_thermo()
                     intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
                     expect = {"B": intact == formed > 0, "C": intact == 0 < formed,
-                              "D": formed == 0, "F": formed == 0}[c]
+                              "D": formed == 0, "F": formed == 0, "G": intact == formed > 0,
+                              "H": intact == formed > 0}[c]
                     if not expect:
                         raise SystemExit(f"config {c}: {intact} intact of {formed} formed")
                 times[c].append(loop_time(run.output))
@@ -111,7 +125,9 @@ def main():
              "C": "bond/linear + bond/width, all bonds broken",
              "D": "bond/linear + bond/width, no bonds formed",
              "E": "stock cohesion sjkr + rolling_friction epsd2",
-             "F": "bond/linear, rolling off, no bonds formed"}
+             "F": "bond/linear, rolling off, no bonds formed",
+             "G": "bond/linear, rolling off, all bonds intact",
+             "H": "B with tangential history (the law before bond/history)"}
     print(f"{args.n}^3 = {args.n**3} spheres, {args.steps} steps, {args.reps} alternating reps")
     print(f"{'config':50s} {'median s/step':>14s} {'ratio to A: median (min..max)':>30s}")
     for c in configs:

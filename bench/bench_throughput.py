@@ -86,13 +86,16 @@ fix p_ced all property/global cohesionEnergyDensity peratomtypepair 1 1e3
 """
 
 MODELS = {
-    "stock": "cohesion off rolling_friction off",
-    "bond": "cohesion bond/linear rolling_friction off",
-    "rolling": "cohesion off rolling_friction bond/width",
-    "paper": "cohesion bond/linear rolling_friction bond/width",
-    "sjkr": "cohesion sjkr rolling_friction off",
-    "epsd2": "cohesion off rolling_friction epsd2",
-    "sjkr_epsd2": "cohesion sjkr rolling_friction epsd2",
+    "stock": "tangential history cohesion off rolling_friction off",
+    "bond": "tangential bond/history cohesion bond/linear rolling_friction off",
+    # the bond law on stock tangential history: the same physics, as it was before
+    # tangential bond/history (the stock model runs in full for every bond)
+    "bond_on_stock_history": "tangential history cohesion bond/linear rolling_friction off",
+    "rolling": "tangential history cohesion off rolling_friction bond/width",
+    "paper": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+    "sjkr": "tangential history cohesion sjkr rolling_friction off",
+    "epsd2": "tangential history cohesion off rolling_friction epsd2",
+    "sjkr_epsd2": "tangential history cohesion sjkr rolling_friction epsd2",
 }
 
 
@@ -126,7 +129,7 @@ def scene(dim, data, steps, model="stock", bonds="none", size_change="none", gra
         f"neighbor {0.25 * d} bin", "neigh_modify delay 0 contact_distance_factor 1.01",
         f"timestep {DT[dim]}",
         PROPERTIES.format(gamman=gn, gammat=gt, t_mu=1.0 if bonds == "broken" else 100.0),
-        f"pair_style gran model hooke/stiffness tangential history {MODELS[model]}",
+        f"pair_style gran model hooke/stiffness {MODELS[model]}",
         "pair_coeff * *",
     ]
     if walls:
@@ -247,6 +250,8 @@ def laws(dim, data, steps):
         "bond_intact": {"text": s(model="bond", bonds="intact"), "expect_bonds": "intact"},
         "bond_broken": {"text": s(model="bond", bonds="broken"), "expect_bonds": "broken"},
         "bond_none": {"text": s(model="bond")},
+        "bond_intact_on_stock_history": {"text": s(model="bond_on_stock_history", bonds="intact"),
+                                         "expect_bonds": "intact"},
         "rolling_bond_width": {"text": s(model="rolling")},
         "paper_law_intact": {"text": s(model="paper", bonds="intact"), "expect_bonds": "intact"},
         "paper_law_broken": {"text": s(model="paper", bonds="broken"), "expect_bonds": "broken"},
@@ -272,6 +277,8 @@ def effects(dim, data, steps):
         "+swell fix idle": {"text": s(size_change="idle")},
         "+bond model, no bonds": {"text": s(model="bond")},
         "+bonds intact": {"text": s(**intact), "expect_bonds": "intact"},
+        "+bonds intact, on stock tangential history": {
+            "text": s(model="bond_on_stock_history", bonds="intact"), "expect_bonds": "intact"},
         "+bonds, bond/stats every 1000": {"text": s(**intact, thermo_every=rarely),
                                           "expect_bonds": "intact"},
         "+bonds, per-bond dump every 1000": {"text": s(**intact, extra=pair_local),

@@ -7,19 +7,18 @@
       pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear
 
     Where the bonded shear spring lives: in this model's own history slots
-    (bond_shear_*). While a bond is intact this model owns the elastic shear
-    force; the tangential model adds only its viscous damping. Stock
-    tangential history cannot carry a bond: it caps at mu*|Fn| and forgets its
-    spring at a gap. With tangential bond/history (tangential_model_bond_history.h)
-    the tangential model skips the stock spring of intact bonds. With stock
-    tangential history (also accepted: same physics, bit for bit, but slower)
-    this model holds the stock spring at zero (its slots are set so that its
-    own increment lands on 0), so that it only adds damping. An unbonded or
-    broken contact never touches the stock slots, so it is exactly stock
-    tangential history. On a shear break in compression the capped bond spring
-    is handed to the stock slots. The stock slots follow this model's slots in
-    the history (the cohesion model is constructed right before the tangential
-    one).
+    (bond_shear_*). Stock tangential history cannot carry a bond: it caps at
+    mu*|Fn| and forgets its spring at a gap. While a bond is intact this model
+    applies the bond's elastic shear force and the tangential viscous damping
+    -gammat*vt together, and tangential bond/history (tangential_model_bond_history.h)
+    does nothing for it. With stock tangential history (also accepted: the
+    same physics to rounding, slower) this model leaves the damping to it and
+    holds its spring at zero (its slots are set so that its own increment
+    lands on 0). An unbonded or broken contact never touches the stock slots:
+    it is exactly stock tangential history. On a shear break in compression
+    the capped bond spring is handed to the stock slots. The stock slots
+    follow this model's slots in the history (the cohesion model is
+    constructed right before the tangential one).
 
     Bonds form only through the form_bonds command (bond_linear_formation.h).
     Physics: bond_envelope_kernel.h. Docs: docs/cohesion_bond_linear.txt.
@@ -82,7 +81,7 @@ namespace ContactModels {
       cmb(c), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
-      absolute_damping(false), tangential_damping(true), holds_stock_spring(false),
+      absolute_damping(false), tangential_damping(true), on_stock_tangential(false),
       fix_events(NULL), fix_phase(NULL),
       request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
     {
@@ -127,9 +126,9 @@ namespace ContactModels {
       if (cmb->is_wall()) return;  // walls are never bonded: nothing to read
 
       PairGran *pg = dynamic_cast<PairGran*>(force->pair);
-      holds_stock_spring = pg && pg->contact_match("tangential", "history");
+      on_stock_tangential = pg && pg->contact_match("tangential", "history");
       if (!pg || !pg->contact_match("normal", "hooke/stiffness") ||
-          !(holds_stock_spring || pg->contact_match("tangential", "bond/history")))
+          !(on_stock_tangential || pg->contact_match("tangential", "bond/history")))
         error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential "
                    "bond/history' (the paper's linear springs; 'tangential history' also works, "
                    "slower)");
@@ -269,8 +268,9 @@ namespace ContactModels {
 
       if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
-        for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
-        if (holds_stock_spring) {
+        if (v.shear_scale != 1.)  // the slip envelope slides
+          for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
+        if (on_stock_tangential) {
           // stock spring: its own increment of this step brings it to exactly 0
           tangential_shear[0] = -sidata.vtr1*dt;
           tangential_shear[1] = -sidata.vtr2*dt;
@@ -280,7 +280,10 @@ namespace ContactModels {
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
       hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
       const double scale = update_history ? -kt : -kt*v.shear_scale;
-      const double ft[3] = { scale*shear[0], scale*shear[1], scale*shear[2] };
+      // the tangential damping, unless stock tangential history adds it
+      const double gammat = on_stock_tangential ? 0. : sidata.gammat;
+      const double ft[3] = { scale*shear[0] - gammat*sidata.vtr1, scale*shear[1] - gammat*sidata.vtr2,
+                             scale*shear[2] - gammat*sidata.vtr3 };
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
       apply(sidata, fn_reference, ft, i_forces, j_forces);
     }
@@ -382,7 +385,7 @@ namespace ContactModels {
     bool envelope_cutoff, envelope_slip;
     double gap_tolerance;
     bool absolute_damping, tangential_damping;
-    bool holds_stock_spring;  // tangential history, not bond/history: see the header
+    bool on_stock_tangential;  // tangential history, not bond/history: see the header
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
@@ -522,14 +525,17 @@ namespace ContactModels {
     void apply(SurfacesIntersectData & sidata, double fn, const double *ft,
                ForceData & i_forces, ForceData & j_forces)
     {
-      const double * const en = sidata.en;
+      // all values first, then the stores: the compiler cannot know that the
+      // force data do not overlap sidata (saves its run-time overlap checks)
+      const double en[3] = { sidata.en[0], sidata.en[1], sidata.en[2] };
+      const double cri = sidata.cri, crj = sidata.crj;
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
+      const double f[3] = { fn*en[0] + ft[0], fn*en[1] + ft[1], fn*en[2] + ft[2] };
       for (int k = 0; k < 3; k++) {
-        const double f = fn*en[k] + ft[k];
-        i_forces.delta_F[k] += f;
-        j_forces.delta_F[k] -= f;
-        i_forces.delta_torque[k] -= sidata.cri*tor[k];
-        j_forces.delta_torque[k] -= sidata.crj*tor[k];
+        i_forces.delta_F[k] += f[k];
+        j_forces.delta_F[k] -= f[k];
+        i_forces.delta_torque[k] -= cri*tor[k];
+        j_forces.delta_torque[k] -= crj*tor[k];
       }
     }
   };

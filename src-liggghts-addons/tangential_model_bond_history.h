@@ -9,12 +9,13 @@
     bonded, broken, or a wall) gets stock tangential history: the incremental
     shear spring capped at mu*|Fn|, viscous damping below the cap. This class
     derives from the stock model and calls it, so that part is the stock code
-    itself. An intact bond gets only the tangential viscous damping
-    -gammat*vt: its elastic shear force is the bond's own spring, which
-    cohesion bond/linear (called just before this model) has applied. That is
-    what stock tangential history adds to a bond whose spring cohesion
-    bond/linear holds at zero, computed the same way (bit for bit), without
-    running the stock spring, its rotation and its Coulomb cap for nothing.
+    itself. An intact bond gets nothing here: cohesion bond/linear (called
+    just before this model) applies its elastic shear force (the bond's own
+    spring) and its tangential viscous damping -gammat*vt in one go. That is
+    the force the bond law has on stock tangential history, whose spring
+    cohesion bond/linear holds at zero so that it adds only the damping, but
+    without running the stock spring, its rotation and its Coulomb cap for
+    nothing.
 
     The bond state is read after cohesion bond/linear has updated it this
     step: a bond that broke in shear now is already a frictional contact
@@ -49,7 +50,6 @@ namespace ContactModels {
 
     void postSettings(IContactHistorySetup * hsetup, ContactModelBase * c)
     {
-      StockHistory::postSettings(hsetup, c);
       // cohesion bond/linear registers it in its constructor (it is built first)
       bond_state_offset = c->get_history_offset("bond_state");
       if (bond_state_offset < 0)
@@ -61,6 +61,7 @@ namespace ContactModels {
                    "computeElasticPotential and computeDissipatedEnergy are not supported "
                    "(bonded contacts store their shear energy in cohesion bond/linear); "
                    "set them off");
+      StockHistory::postSettings(hsetup, c);
     }
 
     void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
@@ -69,19 +70,8 @@ namespace ContactModels {
         StockHistory::surfacesIntersect(sidata, i_forces, j_forces);
         return;
       }
+      // intact bond: its shear force and damping are cohesion bond/linear's
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_TANGENTIAL_MODEL;
-
-      // viscous damping only, with the arithmetic of the stock model at zero spring
-      const double gammat = sidata.gammat;
-      const double ft[3] = { -(gammat*sidata.vtr1), -(gammat*sidata.vtr2), -(gammat*sidata.vtr3) };
-      const double * const en = sidata.en;
-      const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
-      for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += ft[k];
-        j_forces.delta_F[k] += -ft[k];
-        i_forces.delta_torque[k] += -sidata.cri*tor[k];
-        j_forces.delta_torque[k] += -sidata.crj*tor[k];
-      }
     }
 
   private:

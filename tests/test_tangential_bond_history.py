@@ -1,0 +1,224 @@
+"""tangential bond/history: stock tangential history for every contact that is not an
+intact bond, the tangential viscous damping alone for intact bonds (their shear spring is
+cohesion bond/linear's). Equalities with stock tangential history (unbonded: with and
+without the bond model, and against Debian's stock binary), bit-for-bit equality of a
+bonded packing with the bond law on stock tangential history (the implementation before
+bond/history, kept as the reference), the damping of an intact bond against its analytic
+value, and the errors for combinations that cannot work."""
+import numpy as np
+import pytest
+
+import bond_scenes as sc
+from bond_scenes import D, KN, KT, MU
+
+# ------------------------------------------------- unbonded contacts == stock history
+
+
+def settling_script(tangential="history", cohesion="off", rolling="off", steps=2000):
+    """27 spheres in a lattice that overlaps by 5e-7 m (50 N) each other and a primitive
+    floor, with random velocities and a tilted gravity: they push apart, slide and spin.
+    The floor has the same contact law as the pairs. Nothing is bonded. Every 500 steps a
+    dump local writes each contact's stock shear spring and its normal and tangential
+    forces, to show that contacts slide (|Ft| at the Coulomb cap mu*|Fn|)."""
+    a = 0.9995 * D
+    model = (f"model hooke/stiffness tangential {tangential} cohesion {cohesion} "
+             f"rolling_friction {rolling}")
+    # pair/gran/local columns: 3 ids, 3 normal force, 3 tangential force, then the
+    # history, where the stock shear spring follows the 7 slots of cohesion bond/linear
+    shear = 10 + (7 if cohesion == "bond/linear" else 0)
+    columns = " ".join(f"c_pl[{k}]" for k in [4, 5, 6, 7, 8, 9, shear, shear + 1, shear + 2])
+    return sc.header(boundary="p p f") + f"""lattice sc {a} origin 0.5 0.5 {(0.5 * D - 5e-7) / a}
+region lat block 0 {3 * a} 0 {3 * a} 0 {3 * a} units box
+create_atoms 1 region lat
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0 contact_distance_factor 1.01
+{sc.properties(gamman=2e3, gammat=1e3)}pair_style gran {model}
+pair_coeff * *
+timestep 1e-8
+fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
+fix floor all wall/gran {model} primitive type 1 zplane 0.0
+fix integr all nve/sphere
+variable vx atom 0.05*sin(7919*x+104729*y+1299709*z)
+variable vy atom 0.05*sin(15485863*x+32452843*y+49979687*z)
+velocity all set v_vx v_vy 0.0
+compute er all erotate/sphere
+compute zs all reduce sum z
+variable vz atom vz*vz
+compute vzs all reduce sum v_vz
+compute pl all pair/gran/local id force_normal force_tangential history
+dump contacts all local 500 contacts.dump {columns}
+dump atoms all custom {steps} atoms.dump id x y z vx vy vz omegax omegay omegaz
+dump_modify atoms sort id format "%d{' %.17g' * 9}"
+thermo_style custom step ke c_er c_zs c_vzs
+thermo_modify format float %.17g
+thermo 100
+run {steps}
+"""
+
+
+def dump_rows(path, item="ENTRIES"):
+    """Rows of every frame of a dump local / dump custom file, as one array."""
+    rows, take = [], False
+    for line in path.read_text().splitlines():
+        if line.startswith("ITEM:"):
+            take = line.startswith(f"ITEM: {item}")
+            continue
+        if take and line.strip():
+            rows.append([float(v) for v in line.split()])
+    return np.array(rows)
+
+
+def sliding_contacts(run):
+    """Pair contacts whose stock shear spring is at the Coulomb cap: kt*|s| = mu*|Fn|."""
+    rows = dump_rows(run.workdir / "contacts.dump")
+    fn = np.linalg.norm(rows[:, 0:3], axis=1)
+    s = np.linalg.norm(rows[:, 6:9], axis=1)
+    touching = fn > 0
+    return int(np.sum(np.abs(KT * s[touching] - MU * fn[touching]) <= 1e-9 * MU * fn[touching]))
+
+
+@pytest.mark.parametrize("rolling", ["off", "bond/width"])
+def test_unbonded_contacts_are_stock_tangential_history(run_liggghts, rolling):
+    """Same binary, bit for bit: the bond law (bond/history + bond/linear, floor included)
+    with no bond formed, the bond law on stock tangential history, and stock
+    tangential history without the bond model. The rolling model acts alike in all."""
+    ours = run_liggghts(settling_script("bond/history", "bond/linear", rolling), subdir="ours")
+    on_stock = run_liggghts(settling_script("history", "bond/linear", rolling), subdir="on_stock")
+    stock = run_liggghts(settling_script("history", "off", rolling), subdir="stock")
+    a, b, c = ours.last_thermo(), on_stock.last_thermo(), stock.last_thermo()
+    # the scene exercises the contact law: friction spins the spheres up, contacts slide
+    assert a["er"][-1] > 1e-3 * a["KinEng"].max() > 0
+    assert sliding_contacts(ours) >= 5
+    for col in ("KinEng", "er", "zs", "vzs"):
+        assert np.array_equal(a[col], b[col]), col
+        assert np.array_equal(a[col], c[col]), col
+    final = [(r.workdir / "atoms.dump").read_text() for r in (ours, on_stock, stock)]
+    assert final[0] == final[1] == final[2]
+
+
+@pytest.mark.stock
+def test_unbonded_bond_law_matches_debian_stock_binary(run_liggghts, stock_bin):
+    """Against Debian's stock LIGGGHTS (other compiler flags, -O2): the same physics; over
+    these 2000 steps measured bitwise equal, asserted to 1e-12."""
+    ours = run_liggghts(settling_script("bond/history", "bond/linear"), subdir="ours")
+    stock = run_liggghts(settling_script("history", "off"), subdir="stock", binary=stock_bin)
+    assert sliding_contacts(stock) >= 5
+    a, c = ours.last_thermo(), stock.last_thermo()
+    for col in ("KinEng", "er", "zs", "vzs"):
+        np.testing.assert_allclose(a[col], c[col], rtol=1e-12, atol=0, err_msg=col)
+    xa = dump_rows(ours.workdir / "atoms.dump", "ATOMS")
+    xc = dump_rows(stock.workdir / "atoms.dump", "ATOMS")
+    np.testing.assert_allclose(xa[:, 1:4], xc[:, 1:4], rtol=1e-12, atol=0)
+
+
+# ------------------------------------------ bonded packing == bond law on stock history
+
+
+def bonded_packing(tangential, rolling, steps=3000, speed=0.6):
+    """48 spheres bonded in a 4 x 4 x 3 lattice: overlapping by 2e-8 m in x and y
+    (periodic), 1e-7 m apart in z (gap bonds, bond_gap_tolerance 2e-7), on a floor with
+    the same law, damped (gamman, gammat > 0), shaken by random velocities of up to 0.6 m/s:
+    bonds break in tension and in shear, the rest stay intact and carry shear with damping."""
+    overlap, gap = 2e-8, 1e-7
+    a, c = D - overlap, D + gap
+    model = (f"model hooke/stiffness tangential {tangential} cohesion bond/linear "
+             f"rolling_friction {rolling}")
+    return sc.header(boundary="p p f") + f"""lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {c!r} basis 0.5 0.5 0.5
+region lat block 0 {4 * a} 0 {4 * a} {c - 0.5 * D} {3 * c + 0.6 * D} units box
+create_atoms 1 region lat
+set atom * diameter {D} density {sc.RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{sc.properties(t_mu=3.0, c_mu=1.0, gamman=2.4e6, gammat=1.2e6)}pair_style gran {model} bond_gap_tolerance 2e-7
+pair_coeff * *
+timestep 2e-8
+fix floor all wall/gran {model} primitive type 1 zplane 0.0
+fix integr all nve/sphere
+fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
+form_bonds
+variable vx atom {speed}*sin(7919*x+104729*y+1299709*z)
+variable vy atom {speed}*sin(15485863*x+32452843*y+49979687*z)
+variable vz atom {speed}*sin(67867967*x+86028121*y+104395301*z)
+velocity all set v_vx v_vy v_vz
+compute bs all bond/stats
+compute er all erotate/sphere
+thermo_style custom step atoms ke c_er c_bs[1] c_bs[2] c_bs[3] c_bs[6]
+thermo_modify format float %.17g
+thermo 100
+dump atoms all custom {steps} atoms.dump id x y z vx vy vz omegax omegay omegaz
+dump_modify atoms sort id format "%d{' %.17g' * 9}"
+run {steps}
+"""
+
+
+@pytest.mark.parametrize("rolling", ["off", "bond/width"])
+def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
+    """The bond law with tangential bond/history against the same law on stock tangential
+    history, whose spring cohesion bond/linear holds at zero so that it only adds damping
+    (the implementation before bond/history): every thermo row and the final positions,
+    velocities and spins, bit for bit."""
+    new = run_liggghts(bonded_packing("bond/history", rolling), subdir="bond_history")
+    ref = run_liggghts(bonded_packing("history", rolling), subdir="history")
+    assert "form_bonds: 104 bonds formed (32 of them across a gap)" in new.output
+    a, b = new.last_thermo(), ref.last_thermo()
+    # the scene has bonds that stay intact, and breaks of both kinds
+    assert a["bs[1]"][-1] >= 20 and a["bs[2]"][-1] >= 5 and a["bs[3]"][-1] >= 5
+    assert a["Atoms"][-1] == 48
+    for col in a:
+        assert np.array_equal(a[col], b[col]), col
+    assert (new.workdir / "atoms.dump").read_text() == (ref.workdir / "atoms.dump").read_text()
+
+
+# ------------------------------------------------------ damping of an intact bond
+
+
+@pytest.mark.parametrize("tangential", ["bond/history", "history"])
+def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts, tangential):
+    """A bonded pair sheared at constant speed v (atom 2 moved by fix move, atom 1 fixed,
+    no rotation): Ft = kt*v*t + gammat*m*v, m* = m/2, the damping counted exactly once
+    (not missing, not doubled). gammat is given per unit mass (absolute_damping off)."""
+    gammat, v, dt, steps = 2e5, 0.01, 1e-7, 100
+    props = sc.properties(gammat=gammat)
+    # overlapping by 1e-7 m (10 N): the pair stays in contact, the tangential model acts
+    script = sc.pair_script(D - 1e-7, steps, velocity=(0.0, v, 0.0), dt=dt, rolling="off")
+    script = script.replace(sc.properties(), props).replace(
+        "tangential bond/history", f"tangential {tangential}")
+    run = run_liggghts(script)
+    b, fn, ft, r = (run.last_thermo(),) + sc.normal_and_shear(run.last_thermo())
+    assert np.all(b["bs[1]"] == 1)
+    m_star = 0.5 * sc.RHO * np.pi / 6 * D**3
+    t = b["Step"] * dt
+    later = b["Step"] >= 10
+    expected = KT * v * t + gammat * m_star * v
+    # the spring follows the displacement, rotated into the tangent plane: 1e-6 relative
+    np.testing.assert_allclose(ft[later], expected[later], rtol=1e-6)
+    # the damping alone is a third of the force at t = 10 steps: a doubled or missing
+    # damping term is far outside the tolerance
+    assert gammat * m_star * v > 0.3 * KT * v * t[later][0]
+
+
+# ---------------------------------------------------------------------- bad input
+
+BAD_COMBINATIONS = [
+    ("bond/linear on no_history",
+     lambda s: s.replace("tangential bond/history", "tangential no_history"),
+     ["cohesion bond/linear requires", "tangential bond/history"]),
+    ("bond/history without bond/linear",
+     lambda s: s.replace("cohesion bond/linear", "cohesion off").replace("form_bonds\n", ""),
+     ["tangential bond/history works only with cohesion bond/linear", "tangential history"]),
+    ("energy bookkeeping",
+     lambda s: s.replace("rolling_friction bond/width ",
+                         "rolling_friction bond/width computeDissipatedEnergy on "),
+     ["tangential bond/history", "computeDissipatedEnergy", "off"]),
+]
+
+
+@pytest.mark.parametrize("name,edit,words", BAD_COMBINATIONS, ids=[b[0] for b in BAD_COMBINATIONS])
+def test_combination_that_cannot_work_is_a_clear_error(run_liggghts, name, edit, words):
+    run = run_liggghts(edit(sc.pair_script(D, 10)), check=False)
+    assert run.returncode != 0
+    msg = run.error_message()
+    assert msg, run.output[-2000:]
+    for w in words:
+        assert w in msg, msg
