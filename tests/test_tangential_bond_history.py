@@ -1,7 +1,7 @@
 """tangential bond/history: stock tangential history for every contact that is not an
-intact bond, the tangential viscous damping alone for intact bonds (their shear spring is
-cohesion bond/linear's). Equalities with stock tangential history (unbonded: with and
-without the bond model, and against Debian's stock binary), bit-for-bit equality of a
+intact bond, nothing for intact bonds (cohesion bond/linear applies their shear spring and
+tangential damping). Equalities with stock tangential history (unbonded: bit for bit with and
+without the bond model, and against Debian's stock binary), equality to rounding of a
 bonded packing with the bond law on stock tangential history (the implementation before
 bond/history, kept as the reference), the damping of an intact bond against its analytic
 value, and the errors for combinations that cannot work."""
@@ -14,43 +14,54 @@ from bond_scenes import D, KN, KT, MU
 # ------------------------------------------------- unbonded contacts == stock history
 
 
-def settling_script(tangential="history", cohesion="off", rolling="off", steps=2000):
-    """27 spheres in a lattice that overlaps by 5e-7 m (50 N) each other and a primitive
-    floor, with random velocities and a tilted gravity: they push apart, slide and spin.
-    The floor has the same contact law as the pairs. Nothing is bonded. Every 500 steps a
-    dump local writes each contact's stock shear spring and its normal and tangential
-    forces, to show that contacts slide (|Ft| at the Coulomb cap mu*|Fn|)."""
-    a = 0.9995 * D
+def sliding_script(tangential="history", cohesion="off", rolling="off", steps=2000):
+    """64 spheres in a 4 x 4 x 4 simple-cubic lattice that fills a periodic box in x and y
+    with an overlap of 5e-8 m (5 N), on a primitive floor with the same contact law as the
+    pairs, under gravity, shaken by random velocities of up to 0.3 m/s and spins of up to
+    3000 rad/s: the contacts stay loaded and slide. Nothing is bonded. Every 10 steps a
+    dump local writes each pair contact's normal and tangential force."""
+    n, a = 4, D - 5e-8
     model = (f"model hooke/stiffness tangential {tangential} cohesion {cohesion} "
              f"rolling_friction {rolling}")
-    # pair/gran/local columns: 3 ids, 3 normal force, 3 tangential force, then the
-    # history, where the stock shear spring follows the 7 slots of cohesion bond/linear
-    shear = 10 + (7 if cohesion == "bond/linear" else 0)
-    columns = " ".join(f"c_pl[{k}]" for k in [4, 5, 6, 7, 8, 9, shear, shear + 1, shear + 2])
-    return sc.header(boundary="p p f") + f"""lattice sc {a} origin 0.5 0.5 {(0.5 * D - 5e-7) / a}
-region lat block 0 {3 * a} 0 {3 * a} 0 {3 * a} units box
-create_atoms 1 region lat
+    return f"""units si
+atom_style sphere
+atom_modify map array
+boundary p p f
+newton off
+communicate single vel yes
+region box block 0 {n * a!r} 0 {n * a!r} 0 {3 * n * D} units box
+create_box 1 box
+lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {a!r} basis 0.5 0.5 {(0.5 * D - 5e-8) / a!r}
+create_atoms 1 region box
+variable top equal {n * a - 5e-8}
+region high block INF INF INF INF $(v_top) INF units box
+delete_atoms region high
 set atom * diameter {D} density {sc.RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0 contact_distance_factor 1.01
-{sc.properties(gamman=2e3, gammat=1e3)}pair_style gran {model}
+{sc.properties(gamman=2e5, gammat=1e5)}pair_style gran {model}
 pair_coeff * *
 timestep 1e-8
 fix gravi all gravity 9.81 vector 0.0 0.3 -1.0
 fix floor all wall/gran {model} primitive type 1 zplane 0.0
 fix integr all nve/sphere
-variable vx atom 0.05*sin(7919*x+104729*y+1299709*z)
-variable vy atom 0.05*sin(15485863*x+32452843*y+49979687*z)
-velocity all set v_vx v_vy 0.0
+variable vx atom 0.3*sin(7919*x+104729*y+1299709*z)
+variable vy atom 0.3*sin(15485863*x+32452843*y+49979687*z)
+variable vz atom 0.3*sin(67867967*x+86028121*y+104395301*z)
+velocity all set v_vx v_vy v_vz
+variable wx atom 3000*sin(32452843*x+49979687*y+15485863*z)
+variable wz atom 3000*sin(1299709*x+7919*y+104729*z)
+set group all omegax v_wx omegaz v_wz
 compute er all erotate/sphere
 compute zs all reduce sum z
-variable vz atom vz*vz
-compute vzs all reduce sum v_vz
-compute pl all pair/gran/local id force_normal force_tangential history
-dump contacts all local 500 contacts.dump {columns}
+variable vz2 atom vz*vz
+compute vzs all reduce sum v_vz2
+compute pl all pair/gran/local force_normal force_tangential
+dump contacts all local 10 contacts.dump c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6]
+dump_modify contacts format "{' '.join(['%.17g'] * 6)}"
 dump atoms all custom {steps} atoms.dump id x y z vx vy vz omegax omegay omegaz
 dump_modify atoms sort id format "%d{' %.17g' * 9}"
-thermo_style custom step ke c_er c_zs c_vzs
+thermo_style custom step atoms ke c_er c_zs c_vzs
 thermo_modify format float %.17g
 thermo 100
 run {steps}
@@ -70,12 +81,14 @@ def dump_rows(path, item="ENTRIES"):
 
 
 def sliding_contacts(run):
-    """Pair contacts whose stock shear spring is at the Coulomb cap: kt*|s| = mu*|Fn|."""
+    """Pair-contact samples at the Coulomb cap, |Ft| = mu*|Fn| (sliding). compute
+    pair/gran/local evaluates the contacts in a pass of its own, without history update:
+    a spring beyond the cap is capped there too, and then carries no damping."""
     rows = dump_rows(run.workdir / "contacts.dump")
     fn = np.linalg.norm(rows[:, 0:3], axis=1)
-    s = np.linalg.norm(rows[:, 6:9], axis=1)
+    ft = np.linalg.norm(rows[:, 3:6], axis=1)
     touching = fn > 0
-    return int(np.sum(np.abs(KT * s[touching] - MU * fn[touching]) <= 1e-9 * MU * fn[touching]))
+    return int(np.sum(np.abs(ft[touching] - MU * fn[touching]) <= 1e-9 * MU * fn[touching]))
 
 
 @pytest.mark.parametrize("rolling", ["off", "bond/width"])
@@ -83,13 +96,13 @@ def test_unbonded_contacts_are_stock_tangential_history(run_liggghts, rolling):
     """Same binary, bit for bit: the bond law (bond/history + bond/linear, floor included)
     with no bond formed, the bond law on stock tangential history, and stock
     tangential history without the bond model. The rolling model acts alike in all."""
-    ours = run_liggghts(settling_script("bond/history", "bond/linear", rolling), subdir="ours")
-    on_stock = run_liggghts(settling_script("history", "bond/linear", rolling), subdir="on_stock")
-    stock = run_liggghts(settling_script("history", "off", rolling), subdir="stock")
+    ours = run_liggghts(sliding_script("bond/history", "bond/linear", rolling), subdir="ours")
+    on_stock = run_liggghts(sliding_script("history", "bond/linear", rolling), subdir="on_stock")
+    stock = run_liggghts(sliding_script("history", "off", rolling), subdir="stock")
     a, b, c = ours.last_thermo(), on_stock.last_thermo(), stock.last_thermo()
     # the scene exercises the contact law: friction spins the spheres up, contacts slide
     assert a["er"][-1] > 1e-3 * a["KinEng"].max() > 0
-    assert sliding_contacts(ours) >= 5
+    assert sliding_contacts(ours) >= 20
     for col in ("KinEng", "er", "zs", "vzs"):
         assert np.array_equal(a[col], b[col]), col
         assert np.array_equal(a[col], c[col]), col
@@ -101,9 +114,9 @@ def test_unbonded_contacts_are_stock_tangential_history(run_liggghts, rolling):
 def test_unbonded_bond_law_matches_debian_stock_binary(run_liggghts, stock_bin):
     """Against Debian's stock LIGGGHTS (other compiler flags, -O2): the same physics; over
     these 2000 steps measured bitwise equal, asserted to 1e-12."""
-    ours = run_liggghts(settling_script("bond/history", "bond/linear"), subdir="ours")
-    stock = run_liggghts(settling_script("history", "off"), subdir="stock", binary=stock_bin)
-    assert sliding_contacts(stock) >= 5
+    ours = run_liggghts(sliding_script("bond/history", "bond/linear"), subdir="ours")
+    stock = run_liggghts(sliding_script("history", "off"), subdir="stock", binary=stock_bin)
+    assert sliding_contacts(stock) >= 20
     a, c = ours.last_thermo(), stock.last_thermo()
     for col in ("KinEng", "er", "zs", "vzs"):
         np.testing.assert_allclose(a[col], c[col], rtol=1e-12, atol=0, err_msg=col)
@@ -115,7 +128,7 @@ def test_unbonded_bond_law_matches_debian_stock_binary(run_liggghts, stock_bin):
 # ------------------------------------------ bonded packing == bond law on stock history
 
 
-def bonded_packing(tangential, rolling, steps=3000, speed=0.6):
+def bonded_packing(tangential, rolling, steps=750, speed=0.6):
     """48 spheres bonded in a 4 x 4 x 3 lattice: overlapping by 2e-8 m in x and y
     (periodic), 1e-7 m apart in z (gap bonds, bond_gap_tolerance 2e-7), on a floor with
     the same law, damped (gamman, gammat > 0), shaken by random velocities of up to 0.6 m/s:
@@ -146,18 +159,31 @@ compute er all erotate/sphere
 thermo_style custom step atoms ke c_er c_bs[1] c_bs[2] c_bs[3] c_bs[6]
 thermo_modify format float %.17g
 thermo 100
-dump atoms all custom {steps} atoms.dump id x y z vx vy vz omegax omegay omegaz
+dump atoms all custom 250 atoms.dump id x y z vx vy vz omegax omegay omegaz
 dump_modify atoms sort id format "%d{' %.17g' * 9}"
 run {steps}
 """
 
 
+def atom_frames(path):
+    """{step: rows sorted by id} of a dump custom file."""
+    lines, frames = path.read_text().splitlines(), {}
+    for k, line in enumerate(lines):
+        if line.startswith("ITEM: ATOMS"):
+            step, n = int(lines[k - 7]), int(lines[k - 5])
+            frames[step] = np.array([[float(v) for v in r.split()] for r in lines[k + 1:k + 1 + n]])
+    return frames
+
+
 @pytest.mark.parametrize("rolling", ["off", "bond/width"])
 def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
-    """The bond law with tangential bond/history against the same law on stock tangential
-    history, whose spring cohesion bond/linear holds at zero so that it only adds damping
-    (the implementation before bond/history): every thermo row and the final positions,
-    velocities and spins, bit for bit."""
+    """The bond law with tangential bond/history (bond/linear adds an intact bond's damping
+    to its shear force) against the same law on stock tangential history, whose spring
+    bond/linear holds at zero so that the stock model adds the damping (the implementation
+    before bond/history): the same bond events, and positions, velocities and spins every
+    250 steps within 1e-10 of their largest magnitude. The two sum the same force terms in
+    another order, so they differ by rounding (measured: <= 3e-15 over these 750 steps; in
+    this colliding packing the difference grows past 1e-10 by step 1250)."""
     new = run_liggghts(bonded_packing("bond/history", rolling), subdir="bond_history")
     ref = run_liggghts(bonded_packing("history", rolling), subdir="history")
     assert "form_bonds: 104 bonds formed (32 of them across a gap)" in new.output
@@ -165,9 +191,18 @@ def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
     # the scene has bonds that stay intact, and breaks of both kinds
     assert a["bs[1]"][-1] >= 20 and a["bs[2]"][-1] >= 5 and a["bs[3]"][-1] >= 5
     assert a["Atoms"][-1] == 48
-    for col in a:
+    for col in ("Step", "Atoms", "bs[1]", "bs[2]", "bs[3]", "bs[6]"):
         assert np.array_equal(a[col], b[col]), col
-    assert (new.workdir / "atoms.dump").read_text() == (ref.workdir / "atoms.dump").read_text()
+    for col in ("KinEng", "er"):
+        np.testing.assert_allclose(a[col], b[col], rtol=1e-10, atol=0, err_msg=col)
+    fa, fb = atom_frames(new.workdir / "atoms.dump"), atom_frames(ref.workdir / "atoms.dump")
+    assert sorted(fa) == sorted(fb) == [0, 250, 500, 750]
+    for step in fa:
+        assert np.array_equal(fa[step][:, 0], fb[step][:, 0])
+        for name, cols in (("x", slice(1, 4)), ("v", slice(4, 7)), ("omega", slice(7, 10))):
+            scale = np.abs(fb[step][:, cols]).max()
+            np.testing.assert_allclose(fa[step][:, cols], fb[step][:, cols], rtol=0,
+                                       atol=1e-10 * scale, err_msg=f"{name} at step {step}")
 
 
 # ------------------------------------------------------ damping of an intact bond
@@ -193,9 +228,8 @@ def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts, tange
     expected = KT * v * t + gammat * m_star * v
     # the spring follows the displacement, rotated into the tangent plane: 1e-6 relative
     np.testing.assert_allclose(ft[later], expected[later], rtol=1e-6)
-    # the damping alone is a third of the force at t = 10 steps: a doubled or missing
-    # damping term is far outside the tolerance
-    assert gammat * m_star * v > 0.3 * KT * v * t[later][0]
+    # a doubled or missing damping term is 100 times the tolerance at the largest force
+    assert gammat * m_star * v > 100 * 1e-6 * expected.max()
 
 
 # ---------------------------------------------------------------------- bad input
