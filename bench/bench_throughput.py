@@ -277,7 +277,7 @@ def effects(dim, data, steps):
         "+swell fix idle": {"text": s(size_change="idle")},
         "+bond model, no bonds": {"text": s(model="bond")},
         "+bonds intact": {"text": s(**intact), "expect_bonds": "intact"},
-        "+bonds intact, on stock tangential history": {
+        "+bonds intact on stock tangential history": {
             "text": s(model="bond_on_stock_history", bonds="intact"), "expect_bonds": "intact"},
         "+bonds, bond/stats every 1000": {"text": s(**intact, thermo_every=rarely),
                                           "expect_bonds": "intact"},
