@@ -5,11 +5,17 @@ without the bond model, and against Debian's stock binary), equality to rounding
 bonded packing with the bond law on stock tangential history (the implementation before
 bond/history, kept as the reference), the damping of an intact bond against its analytic
 value, and the errors for combinations that cannot work."""
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import bond_scenes as sc
-from bond_scenes import D, KN, KT, MU
+from bond_scenes import D, KT, MU
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
+from liggghts_io import read_dump_tables  # noqa: E402
 
 # ------------------------------------------------- unbonded contacts == stock history
 
@@ -68,23 +74,11 @@ run {steps}
 """
 
 
-def dump_rows(path, item="ENTRIES"):
-    """Rows of every frame of a dump local / dump custom file, as one array."""
-    rows, take = [], False
-    for line in path.read_text().splitlines():
-        if line.startswith("ITEM:"):
-            take = line.startswith(f"ITEM: {item}")
-            continue
-        if take and line.strip():
-            rows.append([float(v) for v in line.split()])
-    return np.array(rows)
-
-
 def sliding_contacts(run):
     """Pair-contact samples at the Coulomb cap, |Ft| = mu*|Fn| (sliding). compute
     pair/gran/local evaluates the contacts in a pass of its own, without history update:
     a spring beyond the cap is capped there too, and then carries no damping."""
-    rows = dump_rows(run.workdir / "contacts.dump")
+    rows = np.vstack(list(read_dump_tables(run.workdir / "contacts.dump").values()))
     fn = np.linalg.norm(rows[:, 0:3], axis=1)
     ft = np.linalg.norm(rows[:, 3:6], axis=1)
     touching = fn > 0
@@ -120,8 +114,8 @@ def test_unbonded_bond_law_matches_debian_stock_binary(run_liggghts, stock_bin):
     a, c = ours.last_thermo(), stock.last_thermo()
     for col in ("KinEng", "er", "zs", "vzs"):
         np.testing.assert_allclose(a[col], c[col], rtol=1e-12, atol=0, err_msg=col)
-    xa = dump_rows(ours.workdir / "atoms.dump", "ATOMS")
-    xc = dump_rows(stock.workdir / "atoms.dump", "ATOMS")
+    xa = read_dump_tables(ours.workdir / "atoms.dump")[2000]
+    xc = read_dump_tables(stock.workdir / "atoms.dump")[2000]
     np.testing.assert_allclose(xa[:, 1:4], xc[:, 1:4], rtol=1e-12, atol=0)
 
 
@@ -165,16 +159,6 @@ run {steps}
 """
 
 
-def atom_frames(path):
-    """{step: rows sorted by id} of a dump custom file."""
-    lines, frames = path.read_text().splitlines(), {}
-    for k, line in enumerate(lines):
-        if line.startswith("ITEM: ATOMS"):
-            step, n = int(lines[k - 7]), int(lines[k - 5])
-            frames[step] = np.array([[float(v) for v in r.split()] for r in lines[k + 1:k + 1 + n]])
-    return frames
-
-
 @pytest.mark.parametrize("rolling", ["off", "bond/width"])
 def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
     """The bond law with tangential bond/history (bond/linear adds an intact bond's damping
@@ -195,7 +179,8 @@ def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
         assert np.array_equal(a[col], b[col]), col
     for col in ("KinEng", "er"):
         np.testing.assert_allclose(a[col], b[col], rtol=1e-10, atol=0, err_msg=col)
-    fa, fb = atom_frames(new.workdir / "atoms.dump"), atom_frames(ref.workdir / "atoms.dump")
+    fa = read_dump_tables(new.workdir / "atoms.dump")
+    fb = read_dump_tables(ref.workdir / "atoms.dump")
     assert sorted(fa) == sorted(fb) == [0, 250, 500, 750]
     for step in fa:
         assert np.array_equal(fa[step][:, 0], fb[step][:, 0])
