@@ -157,7 +157,7 @@ namespace ContactModels {
 
       const int ntypes = atom->ntypes;
       ntypes_1 = ntypes + 1;
-      tensile_reach.assign(ntypes_1*ntypes_1, 0.);
+      type_pairs.assign(ntypes_1*ntypes_1, TypePair());
       double max_reach = 0.;  // largest gap an intact bond can open before it breaks
       for (int a = 1; a <= ntypes; a++)
         for (int b = 1; b <= ntypes; b++) {
@@ -169,8 +169,18 @@ namespace ContactModels {
                      "but a bond needs kn > 0", k_n[a][b], a, b);
             error->all(FLERR, msg);
           }
-          tensile_reach[a*ntypes_1 + b] = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
-          max_reach = std::max(max_reach, gap_tolerance + tensile_reach[a*ntypes_1 + b]);
+          TypePair &t = type_pairs[a*ntypes_1 + b];
+          t.envelope.tensile_strength = tensile_strength[a][b];
+          t.envelope.shear_strength = shear_strength[a][b];
+          t.envelope.friction = coeff_frict[a][b];
+          t.envelope.envelope = envelope;
+          t.tensile_capacity = SlakingBond::tensile_capacity_at_zero_shear(t.envelope);
+          t.tensile_reach = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
+          t.kn = k_n[a][b]/force->nktv2p;
+          t.kt = k_t[a][b]/force->nktv2p;
+          t.gamma_n = gamma_n[a][b];
+          t.gamma_t = tangential_damping ? gamma_t[a][b] : 0.;
+          max_reach = std::max(max_reach, gap_tolerance + t.tensile_reach);
         }
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
@@ -243,12 +253,13 @@ namespace ContactModels {
       double * const shear = &hist[SLOT_SHEAR];
       if (update_history) advance_shear(shear, sidata.vtr1, sidata.vtr2, sidata.vtr3, en, dt);
 
-      const SlakingBond::EnvelopeParams p = params(sidata.itype, sidata.jtype);
+      const TypePair &t = type_pair(sidata.itype, sidata.jtype);
+      const SlakingBond::EnvelopeParams &p = t.envelope;
       const double kn = sidata.kn, kt = sidata.kt;
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, 0.);
+      check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
@@ -278,7 +289,7 @@ namespace ContactModels {
         }
       }
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
       const double scale = update_history ? -kt : -kt*v.shear_scale;
       // the tangential damping, unless stock tangential history adds it
       const double gammat = on_stock_tangential ? 0. : sidata.gammat;
@@ -329,13 +340,13 @@ namespace ContactModels {
       double * const shear = &hist[SLOT_SHEAR];
       if (update_history) advance_shear(shear, vtr[0], vtr[1], vtr[2], en, dt);
 
-      const double kn = k_n[itype][jtype]/force->nktv2p;
-      const double kt = k_t[itype][jtype]/force->nktv2p;
-      const SlakingBond::EnvelopeParams p = params(itype, jtype);
+      const TypePair &t = type_pair(itype, jtype);
+      const SlakingBond::EnvelopeParams &p = t.envelope;
+      const double kn = t.kn, kt = t.kt;
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, -deltan);
+      check_reach(scdata, hist, t, -deltan);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -345,22 +356,21 @@ namespace ContactModels {
         return;
       }
       if (scdata.computeflag) check_step(scdata, -deltan, vn, dt);
-      if (update_history)
+      if (update_history && v.shear_scale != 1.)  // the slip envelope slides
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
       const double scale = update_history ? 1. : v.shear_scale;
 
       // viscous damping as the normal and tangential models apply it in contact
       const double mi = atom->rmass[i], mj = atom->rmass[j];
       const double meff = mi*mj/(mi + mj);
-      const double gn = absolute_damping ? gamma_n[itype][jtype] : meff*gamma_n[itype][jtype];
-      double gt = absolute_damping ? gamma_t[itype][jtype] : meff*gamma_t[itype][jtype];
-      if (!tangential_damping) gt = 0.;
+      const double gn = absolute_damping ? t.gamma_n : meff*t.gamma_n;
+      const double gt = absolute_damping ? t.gamma_t : meff*t.gamma_t;
 
       const double fn = fn_elastic - gn*vn;
       double ft[3];
       for (int k = 0; k < 3; k++) ft[k] = -kt*scale*shear[k] - gt*vtr[k];
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
 
       // the tangential part makes the torques, about the contact point
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
@@ -390,18 +400,20 @@ namespace ContactModels {
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
     SlakingBond::FormationRequest *request;  // stable: map elements never move
-    std::vector<double> tensile_reach;  // t_mu/kn per type pair, (ntypes+1)^2
+
+    // What a bond of a type pair needs each step, gathered at each run's init
+    // from the properties: one look-up per bond instead of one per property.
+    struct TypePair {
+      SlakingBond::EnvelopeParams envelope;
+      double tensile_capacity;  // at zero shear, for rolling_friction bond/width
+      double tensile_reach;     // t_mu/kn: the gap at which a bond breaks in tension
+      double kn, kt;            // force/length
+      double gamma_n, gamma_t;  // per unit m* (or absolute); gamma_t 0 with tangential_damping off
+    };
+    std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
     int ntypes_1;
 
-    SlakingBond::EnvelopeParams params(int itype, int jtype) const
-    {
-      SlakingBond::EnvelopeParams p;
-      p.tensile_strength = tensile_strength[itype][jtype];
-      p.shear_strength = shear_strength[itype][jtype];
-      p.friction = coeff_frict[itype][jtype];
-      p.envelope = envelope;
-      return p;
-    }
+    const TypePair &type_pair(int itype, int jtype) const { return type_pairs[itype*ntypes_1 + jtype]; }
 
     void require_non_negative(const char *name, double value, int a, int b, const char *unit)
     {
@@ -475,9 +487,9 @@ namespace ContactModels {
     // more than half the radius sum (huge t_mu/kn, not registered in full) is
     // fine while its actual gap stays below half the covered distance: a pair
     // moves far less than that in one step.
-    void check_reach(const SurfacesCloseData & d, const double *hist, double gap)
+    void check_reach(const SurfacesCloseData & d, const double *hist, const TypePair &t, double gap)
     {
-      const double reach = -hist[SLOT_REF_OVERLAP] + tensile_reach[d.itype*ntypes_1 + d.jtype];
+      const double reach = -hist[SLOT_REF_OVERLAP] + t.tensile_reach;
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
