@@ -5,6 +5,7 @@ without the bond model, and against Debian's stock binary), equality to rounding
 bonded packing with the bond law on stock tangential history (the implementation before
 bond/history, kept as the reference), the damping of an intact bond against its analytic
 value, and the errors for combinations that cannot work."""
+import os
 import sys
 from pathlib import Path
 
@@ -188,6 +189,26 @@ def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
             scale = np.abs(fb[step][:, cols]).max()
             np.testing.assert_allclose(fa[step][:, cols], fb[step][:, cols], rtol=0,
                                        atol=1e-10 * scale, err_msg=f"{name} at step {step}")
+
+
+REFERENCE = os.environ.get("SLAKING_REFERENCE_LIGGGHTS")
+
+
+@pytest.mark.skipif(not REFERENCE, reason="set SLAKING_REFERENCE_LIGGGHTS to a binary built "
+                    "before tangential bond/history to compare with it")
+def test_bonded_packing_equals_the_binary_before_bond_history(run_liggghts):
+    """Optional, with two binaries: the bond law on stock tangential history is bit for bit
+    what a binary built before tangential bond/history computes (that path is unchanged),
+    and the law with bond/history equals it to rounding, as above."""
+    old = run_liggghts(bonded_packing("history", "bond/width"), subdir="old", binary=REFERENCE)
+    same = run_liggghts(bonded_packing("history", "bond/width"), subdir="same")
+    new = run_liggghts(bonded_packing("bond/history", "bond/width"), subdir="new")
+    assert (same.workdir / "atoms.dump").read_text() == (old.workdir / "atoms.dump").read_text()
+    fa = read_dump_tables(new.workdir / "atoms.dump")
+    fb = read_dump_tables(old.workdir / "atoms.dump")
+    for step in fb:
+        scale = np.abs(fb[step][:, 1:10]).max(axis=0)
+        assert np.all(np.abs(fa[step][:, 1:10] - fb[step][:, 1:10]) <= 1e-10 * scale), step
 
 
 # ------------------------------------------------------ damping of an intact bond
