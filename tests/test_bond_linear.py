@@ -417,7 +417,7 @@ BAD_INPUTS = [
                          "rolling_friction bond/width bond_gap_tolerance -1e-6"),
      ["bond_gap_tolerance = -1e-06", ">= 0"]),
     ("form_bonds without bond model",
-     lambda s: s.replace("cohesion bond/linear", "cohesion off"),
+     lambda s: s.replace("tangential bond/history cohesion bond/linear", "tangential history cohesion off"),
      ["form_bonds", "cohesion bond/linear"]),
     ("Hertz springs",
      lambda s: s.replace("model hooke/stiffness", "model hertz").replace(

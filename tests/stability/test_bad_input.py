@@ -167,8 +167,8 @@ CASES = [
      ["rollingViscousDamping", "-1e-06"]),
     # ---- form_bonds
     ("form_bonds with argument", [("form_bonds\n", "form_bonds 1e-6\n")], {}, ["form_bonds"]),
-    ("form_bonds without bond model", [(PAIR, PAIR.replace("cohesion bond/linear",
-                                                           "cohesion off")),
+    ("form_bonds without bond model", [(PAIR, PAIR.replace("tangential bond/history cohesion bond/linear",
+                                                           "tangential history cohesion off")),
                                        ("compute bs all bond/stats\n", ""),
                                        ("c_bs[1] c_bs[6] ", "")], {},
      ["form_bonds", "cohesion bond/linear"]),
@@ -179,8 +179,8 @@ CASES = [
     # ---- compute bond/stats
     ("bond/stats with argument", [("compute bs all bond/stats", "compute bs all bond/stats 6")],
      {}, ["bond/stats"]),
-    ("bond/stats without bond model", [(PAIR, PAIR.replace("cohesion bond/linear",
-                                                           "cohesion off")),
+    ("bond/stats without bond model", [(PAIR, PAIR.replace("tangential bond/history cohesion bond/linear",
+                                                           "tangential history cohesion off")),
                                        ("form_bonds\n", "")], {},
      ["bond/stats", "cohesion bond/linear"]),
     # ---- fix check/timestep/linear
