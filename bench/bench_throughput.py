@@ -242,8 +242,15 @@ def print_table(summary, reference):
               f"{r['median']:.3f} ({r['min']:.2f}..{r['max']:.2f}) |")
 
 
-def laws(dim, data, steps):
+def laws(dim, data, steps, before_binary=None):
+    """before_binary: a binary built before tangential bond/history; adds its stock law and
+    its bond law (on stock tangential history, all bonds intact) as contestants."""
     s = lambda **kw: scene(dim, data, steps, **kw)  # noqa: E731
+    before = {} if not before_binary else {
+        "stock_before": {"text": s(), "binary": before_binary},
+        "bond_intact_before": {"text": s(model="bond_on_stock_history", bonds="intact"),
+                               "binary": before_binary, "expect_bonds": "intact"},
+    }
     return {
         "stock_debian": {"text": s(), "binary": harness.STOCK_BINARY},
         "stock_ours": {"text": s()},
@@ -260,6 +267,7 @@ def laws(dim, data, steps):
         "sjkr_epsd2": {"text": s(model="sjkr_epsd2")},
         "swell_shrink": {"text": s(size_change="swell")},
         "fix_adapt": {"text": s(size_change="adapt")},
+        **before,
     }
 
 
@@ -299,6 +307,9 @@ def main():
     ap.add_argument("--specimens", default="/tmp/slaking_bench_specimens")
     ap.add_argument("--callgrind", action="store_true", help="count instructions (laws, effects)")
     ap.add_argument("--only", default=None, help="comma-separated contestants (with the reference)")
+    ap.add_argument("--before-binary", default=None,
+                    help="laws: also time this binary (built before tangential bond/history)")
+    ap.add_argument("--out", default=None, help="JSON file (default results/throughput_<mode>.json)")
     args = ap.parse_args()
     record = {"benchmark": f"bench_throughput.py {args.mode}", "machine": platform.node(),
               "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -307,7 +318,7 @@ def main():
         for dim in args.dims.split(","):
             data = specimen(dim, args.specimens)
             if args.mode == "laws":
-                contestants, reference = laws(dim, data, args.steps), "stock_ours"
+                contestants, reference = laws(dim, data, args.steps, args.before_binary), "stock_ours"
             elif args.mode == "effects":
                 contestants, reference = effects(dim, data, args.steps), "base"
             else:
@@ -343,7 +354,7 @@ def main():
             print(f"\n### {dim}\n")
             print_table(summary, reference)
     suffix = "_callgrind" if args.callgrind else ""
-    out = REPO / "bench" / "results" / f"throughput_{args.mode}{suffix}.json"
+    out = Path(args.out) if args.out else REPO / "bench" / "results" / f"throughput_{args.mode}{suffix}.json"
     out.write_text(json.dumps(record, indent=2) + "\n")
     print(f"\nwritten to {out}")
 
