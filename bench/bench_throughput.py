@@ -86,13 +86,16 @@ fix p_ced all property/global cohesionEnergyDensity peratomtypepair 1 1e3
 """
 
 MODELS = {
-    "stock": "cohesion off rolling_friction off",
-    "bond": "cohesion bond/linear rolling_friction off",
-    "rolling": "cohesion off rolling_friction bond/width",
-    "paper": "cohesion bond/linear rolling_friction bond/width",
-    "sjkr": "cohesion sjkr rolling_friction off",
-    "epsd2": "cohesion off rolling_friction epsd2",
-    "sjkr_epsd2": "cohesion sjkr rolling_friction epsd2",
+    "stock": "tangential history cohesion off rolling_friction off",
+    "bond": "tangential bond/history cohesion bond/linear rolling_friction off",
+    # the bond law on stock tangential history: the same physics, as it was before
+    # tangential bond/history (the stock model runs in full for every bond)
+    "bond_on_stock_history": "tangential history cohesion bond/linear rolling_friction off",
+    "rolling": "tangential history cohesion off rolling_friction bond/width",
+    "paper": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+    "sjkr": "tangential history cohesion sjkr rolling_friction off",
+    "epsd2": "tangential history cohesion off rolling_friction epsd2",
+    "sjkr_epsd2": "tangential history cohesion sjkr rolling_friction epsd2",
 }
 
 
@@ -126,7 +129,7 @@ def scene(dim, data, steps, model="stock", bonds="none", size_change="none", gra
         f"neighbor {0.25 * d} bin", "neigh_modify delay 0 contact_distance_factor 1.01",
         f"timestep {DT[dim]}",
         PROPERTIES.format(gamman=gn, gammat=gt, t_mu=1.0 if bonds == "broken" else 100.0),
-        f"pair_style gran model hooke/stiffness tangential history {MODELS[model]}",
+        f"pair_style gran model hooke/stiffness {MODELS[model]}",
         "pair_coeff * *",
     ]
     if walls:
@@ -239,14 +242,23 @@ def print_table(summary, reference):
               f"{r['median']:.3f} ({r['min']:.2f}..{r['max']:.2f}) |")
 
 
-def laws(dim, data, steps):
+def laws(dim, data, steps, before_binary=None):
+    """before_binary: a binary built before tangential bond/history; adds its stock law and
+    its bond law (on stock tangential history, all bonds intact) as contestants."""
     s = lambda **kw: scene(dim, data, steps, **kw)  # noqa: E731
+    before = {} if not before_binary else {
+        "stock_before": {"text": s(), "binary": before_binary},
+        "bond_intact_before": {"text": s(model="bond_on_stock_history", bonds="intact"),
+                               "binary": before_binary, "expect_bonds": "intact"},
+    }
     return {
         "stock_debian": {"text": s(), "binary": harness.STOCK_BINARY},
         "stock_ours": {"text": s()},
         "bond_intact": {"text": s(model="bond", bonds="intact"), "expect_bonds": "intact"},
         "bond_broken": {"text": s(model="bond", bonds="broken"), "expect_bonds": "broken"},
         "bond_none": {"text": s(model="bond")},
+        "bond_intact_on_stock_history": {"text": s(model="bond_on_stock_history", bonds="intact"),
+                                         "expect_bonds": "intact"},
         "rolling_bond_width": {"text": s(model="rolling")},
         "paper_law_intact": {"text": s(model="paper", bonds="intact"), "expect_bonds": "intact"},
         "paper_law_broken": {"text": s(model="paper", bonds="broken"), "expect_bonds": "broken"},
@@ -255,6 +267,7 @@ def laws(dim, data, steps):
         "sjkr_epsd2": {"text": s(model="sjkr_epsd2")},
         "swell_shrink": {"text": s(size_change="swell")},
         "fix_adapt": {"text": s(size_change="adapt")},
+        **before,
     }
 
 
@@ -272,6 +285,8 @@ def effects(dim, data, steps):
         "+swell fix idle": {"text": s(size_change="idle")},
         "+bond model, no bonds": {"text": s(model="bond")},
         "+bonds intact": {"text": s(**intact), "expect_bonds": "intact"},
+        "+bonds intact on stock tangential history": {
+            "text": s(model="bond_on_stock_history", bonds="intact"), "expect_bonds": "intact"},
         "+bonds, bond/stats every 1000": {"text": s(**intact, thermo_every=rarely),
                                           "expect_bonds": "intact"},
         "+bonds, per-bond dump every 1000": {"text": s(**intact, extra=pair_local),
@@ -292,6 +307,9 @@ def main():
     ap.add_argument("--specimens", default="/tmp/slaking_bench_specimens")
     ap.add_argument("--callgrind", action="store_true", help="count instructions (laws, effects)")
     ap.add_argument("--only", default=None, help="comma-separated contestants (with the reference)")
+    ap.add_argument("--before-binary", default=None,
+                    help="laws: also time this binary (built before tangential bond/history)")
+    ap.add_argument("--out", default=None, help="JSON file (default results/throughput_<mode>.json)")
     args = ap.parse_args()
     record = {"benchmark": f"bench_throughput.py {args.mode}", "machine": platform.node(),
               "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -300,7 +318,7 @@ def main():
         for dim in args.dims.split(","):
             data = specimen(dim, args.specimens)
             if args.mode == "laws":
-                contestants, reference = laws(dim, data, args.steps), "stock_ours"
+                contestants, reference = laws(dim, data, args.steps, args.before_binary), "stock_ours"
             elif args.mode == "effects":
                 contestants, reference = effects(dim, data, args.steps), "base"
             else:
@@ -336,7 +354,7 @@ def main():
             print(f"\n### {dim}\n")
             print_table(summary, reference)
     suffix = "_callgrind" if args.callgrind else ""
-    out = REPO / "bench" / "results" / f"throughput_{args.mode}{suffix}.json"
+    out = Path(args.out) if args.out else REPO / "bench" / "results" / f"throughput_{args.mode}{suffix}.json"
     out.write_text(json.dumps(record, indent=2) + "\n")
     print(f"\nwritten to {out}")
 

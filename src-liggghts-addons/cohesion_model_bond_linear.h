@@ -4,18 +4,21 @@
 
     cohesion bond/linear: the linear contact bond (tensile strength t_mu,
     shear strength c_mu, Mohr-Coulomb envelope) for
-      pair_style gran model hooke/stiffness tangential history cohesion bond/linear
+      pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear
 
     Where the bonded shear spring lives: in this model's own history slots
-    (bond_shear_*). While a bond is intact this model owns the elastic shear
-    force and the stock tangential spring is held at zero (its slots are set
-    so that its own increment lands on 0), so tangential history only adds its
-    viscous damping. Stock tangential history cannot carry a bond: it caps at
-    mu*|Fn| and forgets its spring at a gap. An unbonded or broken contact never
-    touches the stock slots, so it is exactly stock tangential history. On a
-    shear break in compression the capped bond spring is handed to the stock
-    slots. The stock slots follow this model's slots in the history (the
-    cohesion model is constructed right before the tangential one).
+    (bond_shear_*). Stock tangential history cannot carry a bond: it caps at
+    mu*|Fn| and forgets its spring at a gap. While a bond is intact this model
+    applies the bond's elastic shear force and the tangential viscous damping
+    -gammat*vt together, and tangential bond/history (tangential_model_bond_history.h)
+    does nothing for it. With stock tangential history (also accepted: the
+    same physics to rounding, slower) this model leaves the damping to it and
+    holds its spring at zero (its slots are set so that its own increment
+    lands on 0). An unbonded or broken contact never touches the stock slots:
+    it is exactly stock tangential history. On a shear break in compression
+    the capped bond spring is handed to the stock slots. The stock slots
+    follow this model's slots in the history (the cohesion model is
+    constructed right before the tangential one).
 
     Bonds form only through the form_bonds command (bond_linear_formation.h).
     Physics: bond_envelope_kernel.h. Docs: docs/cohesion_bond_linear.txt.
@@ -78,7 +81,7 @@ namespace ContactModels {
       cmb(c), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
-      absolute_damping(false), tangential_damping(true),
+      absolute_damping(false), tangential_damping(true), on_stock_tangential(false),
       fix_events(NULL), fix_phase(NULL),
       request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
     {
@@ -123,10 +126,12 @@ namespace ContactModels {
       if (cmb->is_wall()) return;  // walls are never bonded: nothing to read
 
       PairGran *pg = dynamic_cast<PairGran*>(force->pair);
+      on_stock_tangential = pg && pg->contact_match("tangential", "history");
       if (!pg || !pg->contact_match("normal", "hooke/stiffness") ||
-          !pg->contact_match("tangential", "history"))
-        error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential history' "
-                   "(the paper's linear springs)");
+          !(on_stock_tangential || pg->contact_match("tangential", "bond/history")))
+        error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential "
+                   "bond/history' (the paper's linear springs; 'tangential history' also works, "
+                   "slower)");
 
       registry.registerProperty("bondTensileStrength", &MODEL_PARAMS::createBondTensileStrength);
       registry.registerProperty("bondShearStrength", &MODEL_PARAMS::createBondShearStrength);
@@ -152,7 +157,7 @@ namespace ContactModels {
 
       const int ntypes = atom->ntypes;
       ntypes_1 = ntypes + 1;
-      tensile_reach.assign(ntypes_1*ntypes_1, 0.);
+      type_pairs.assign(ntypes_1*ntypes_1, TypePair());
       double max_reach = 0.;  // largest gap an intact bond can open before it breaks
       for (int a = 1; a <= ntypes; a++)
         for (int b = 1; b <= ntypes; b++) {
@@ -164,8 +169,18 @@ namespace ContactModels {
                      "but a bond needs kn > 0", k_n[a][b], a, b);
             error->all(FLERR, msg);
           }
-          tensile_reach[a*ntypes_1 + b] = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
-          max_reach = std::max(max_reach, gap_tolerance + tensile_reach[a*ntypes_1 + b]);
+          TypePair &t = type_pairs[a*ntypes_1 + b];
+          t.envelope.tensile_strength = tensile_strength[a][b];
+          t.envelope.shear_strength = shear_strength[a][b];
+          t.envelope.friction = coeff_frict[a][b];
+          t.envelope.envelope = envelope;
+          t.tensile_capacity = SlakingBond::tensile_capacity_at_zero_shear(t.envelope);
+          t.tensile_reach = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
+          t.kn = k_n[a][b]/force->nktv2p;
+          t.kt = k_t[a][b]/force->nktv2p;
+          t.gamma_n = gamma_n[a][b];
+          t.gamma_t = tangential_damping ? gamma_t[a][b] : 0.;
+          max_reach = std::max(max_reach, gap_tolerance + t.tensile_reach);
         }
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
@@ -238,12 +253,13 @@ namespace ContactModels {
       double * const shear = &hist[SLOT_SHEAR];
       if (update_history) advance_shear(shear, sidata.vtr1, sidata.vtr2, sidata.vtr3, en, dt);
 
-      const SlakingBond::EnvelopeParams p = params(sidata.itype, sidata.jtype);
+      const TypePair &t = type_pair(sidata.itype, sidata.jtype);
+      const SlakingBond::EnvelopeParams &p = t.envelope;
       const double kn = sidata.kn, kt = sidata.kt;
       const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, 0.);
+      check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
@@ -263,16 +279,22 @@ namespace ContactModels {
 
       if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
       if (update_history) {
-        for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;  // slip envelope slides
-        // stock spring: its own increment of this step brings it to exactly 0
-        tangential_shear[0] = -sidata.vtr1*dt;
-        tangential_shear[1] = -sidata.vtr2*dt;
-        tangential_shear[2] = -sidata.vtr3*dt;
+        if (v.shear_scale != 1.)  // the slip envelope slides
+          for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
+        if (on_stock_tangential) {
+          // stock spring: its own increment of this step brings it to exactly 0
+          tangential_shear[0] = -sidata.vtr1*dt;
+          tangential_shear[1] = -sidata.vtr2*dt;
+          tangential_shear[2] = -sidata.vtr3*dt;
+        }
       }
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
       const double scale = update_history ? -kt : -kt*v.shear_scale;
-      const double ft[3] = { scale*shear[0], scale*shear[1], scale*shear[2] };
+      // the tangential damping, unless stock tangential history adds it
+      const double gammat = on_stock_tangential ? 0. : sidata.gammat;
+      const double ft[3] = { scale*shear[0] - gammat*sidata.vtr1, scale*shear[1] - gammat*sidata.vtr2,
+                             scale*shear[2] - gammat*sidata.vtr3 };
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
       apply(sidata, fn_reference, ft, i_forces, j_forces);
     }
@@ -318,13 +340,13 @@ namespace ContactModels {
       double * const shear = &hist[SLOT_SHEAR];
       if (update_history) advance_shear(shear, vtr[0], vtr[1], vtr[2], en, dt);
 
-      const double kn = k_n[itype][jtype]/force->nktv2p;
-      const double kt = k_t[itype][jtype]/force->nktv2p;
-      const SlakingBond::EnvelopeParams p = params(itype, jtype);
+      const TypePair &t = type_pair(itype, jtype);
+      const SlakingBond::EnvelopeParams &p = t.envelope;
+      const double kn = t.kn, kt = t.kt;
       const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
       const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
       const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, -deltan);
+      check_reach(scdata, hist, t, -deltan);
 
       if (update_history && v.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -334,22 +356,21 @@ namespace ContactModels {
         return;
       }
       if (scdata.computeflag) check_step(scdata, -deltan, vn, dt);
-      if (update_history)
+      if (update_history && v.shear_scale != 1.)  // the slip envelope slides
         for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
       const double scale = update_history ? 1. : v.shear_scale;
 
       // viscous damping as the normal and tangential models apply it in contact
       const double mi = atom->rmass[i], mj = atom->rmass[j];
       const double meff = mi*mj/(mi + mj);
-      const double gn = absolute_damping ? gamma_n[itype][jtype] : meff*gamma_n[itype][jtype];
-      double gt = absolute_damping ? gamma_t[itype][jtype] : meff*gamma_t[itype][jtype];
-      if (!tangential_damping) gt = 0.;
+      const double gn = absolute_damping ? t.gamma_n : meff*t.gamma_n;
+      const double gt = absolute_damping ? t.gamma_t : meff*t.gamma_t;
 
       const double fn = fn_elastic - gn*vn;
       double ft[3];
       for (int k = 0; k < 3; k++) ft[k] = -kt*scale*shear[k] - gt*vtr[k];
       hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(p);
+      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
 
       // the tangential part makes the torques, about the contact point
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
@@ -374,22 +395,25 @@ namespace ContactModels {
     bool envelope_cutoff, envelope_slip;
     double gap_tolerance;
     bool absolute_damping, tangential_damping;
+    bool on_stock_tangential;  // tangential history, not bond/history: see the header
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
     SlakingBond::FormationRequest *request;  // stable: map elements never move
-    std::vector<double> tensile_reach;  // t_mu/kn per type pair, (ntypes+1)^2
+
+    // What a bond of a type pair needs each step, gathered at each run's init
+    // from the properties: one look-up per bond instead of one per property.
+    struct TypePair {
+      SlakingBond::EnvelopeParams envelope;
+      double tensile_capacity;  // at zero shear, for rolling_friction bond/width
+      double tensile_reach;     // t_mu/kn: the gap at which a bond breaks in tension
+      double kn, kt;            // force/length
+      double gamma_n, gamma_t;  // per unit m* (or absolute); gamma_t 0 with tangential_damping off
+    };
+    std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
     int ntypes_1;
 
-    SlakingBond::EnvelopeParams params(int itype, int jtype) const
-    {
-      SlakingBond::EnvelopeParams p;
-      p.tensile_strength = tensile_strength[itype][jtype];
-      p.shear_strength = shear_strength[itype][jtype];
-      p.friction = coeff_frict[itype][jtype];
-      p.envelope = envelope;
-      return p;
-    }
+    const TypePair &type_pair(int itype, int jtype) const { return type_pairs[itype*ntypes_1 + jtype]; }
 
     void require_non_negative(const char *name, double value, int a, int b, const char *unit)
     {
@@ -463,9 +487,9 @@ namespace ContactModels {
     // more than half the radius sum (huge t_mu/kn, not registered in full) is
     // fine while its actual gap stays below half the covered distance: a pair
     // moves far less than that in one step.
-    void check_reach(const SurfacesCloseData & d, const double *hist, double gap)
+    void check_reach(const SurfacesCloseData & d, const double *hist, const TypePair &t, double gap)
     {
-      const double reach = -hist[SLOT_REF_OVERLAP] + tensile_reach[d.itype*ntypes_1 + d.jtype];
+      const double reach = -hist[SLOT_REF_OVERLAP] + t.tensile_reach;
       const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
@@ -513,14 +537,17 @@ namespace ContactModels {
     void apply(SurfacesIntersectData & sidata, double fn, const double *ft,
                ForceData & i_forces, ForceData & j_forces)
     {
-      const double * const en = sidata.en;
+      // all values first, then the stores: the compiler cannot know that the
+      // force data do not overlap sidata (saves its run-time overlap checks)
+      const double en[3] = { sidata.en[0], sidata.en[1], sidata.en[2] };
+      const double cri = sidata.cri, crj = sidata.crj;
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
+      const double f[3] = { fn*en[0] + ft[0], fn*en[1] + ft[1], fn*en[2] + ft[2] };
       for (int k = 0; k < 3; k++) {
-        const double f = fn*en[k] + ft[k];
-        i_forces.delta_F[k] += f;
-        j_forces.delta_F[k] -= f;
-        i_forces.delta_torque[k] -= sidata.cri*tor[k];
-        j_forces.delta_torque[k] -= sidata.crj*tor[k];
+        i_forces.delta_F[k] += f[k];
+        j_forces.delta_F[k] -= f[k];
+        i_forces.delta_torque[k] -= cri*tor[k];
+        j_forces.delta_torque[k] -= crj*tor[k];
       }
     }
   };

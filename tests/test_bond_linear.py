@@ -377,7 +377,7 @@ set atom * diameter {D} density {sc.RHO}
 neighbor 2e-4 bin
 neigh_modify delay 0
 {sc.properties()}{sc.pair_style()}timestep 1e-9
-fix floor all wall/gran model hooke/stiffness tangential history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
+fix floor all wall/gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width primitive type 1 zplane 0.0
 fix integr all nve/sphere
 form_bonds
 compute bs all bond/stats
@@ -417,7 +417,7 @@ BAD_INPUTS = [
                          "rolling_friction bond/width bond_gap_tolerance -1e-6"),
      ["bond_gap_tolerance = -1e-06", ">= 0"]),
     ("form_bonds without bond model",
-     lambda s: s.replace("cohesion bond/linear", "cohesion off"),
+     lambda s: s.replace("tangential bond/history cohesion bond/linear", "tangential history cohesion off"),
      ["form_bonds", "cohesion bond/linear"]),
     ("Hertz springs",
      lambda s: s.replace("model hooke/stiffness", "model hertz").replace(
