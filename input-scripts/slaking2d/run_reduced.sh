@@ -5,8 +5,12 @@
 #
 #   bash run_reduced.sh                       # S = 100, ramp 0.5 s, t_mu = 10 50 100 500
 #   SPEEDUP=200 RAMP=0 T_MUS="50" OUT=results_s200_noramp bash run_reduced.sh
+#   MODEL=stock T_MUS="10 50 100" OUT=results_stock_s100 bash run_reduced.sh   # stock LIGGGHTS
 #
-# Environment: SPEEDUP (S, default 100), RAMP (rate ramp at phase ends, paper seconds,
+# Environment: MODEL (paper, default: our styles, contact_bond.in + swell_fix.in; or stock:
+# Debian's stock LIGGGHTS with Hertz + sjkr2 cohesion calibrated to t_mu and fix adapt,
+# contact_stock_sjkr.in + swell_adapt_stock.in, which has no ramp, so RAMP must be 0),
+# SPEEDUP (S, default 100), RAMP (rate ramp at phase ends, paper seconds,
 # default 0.5; 0 is the paper's abrupt schedule), T_MUS (bond tensile strengths, N),
 # OUT (output folder, default results_reduced), NP (MPI ranks, default 2),
 # LIGGGHTS (binary, default ../../build/liggghts), SIZE (specimen width = height, m,
@@ -20,12 +24,22 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 speedup=${SPEEDUP:-100}
-ramp=${RAMP:-0.5}
+model=${MODEL:-paper}
+case $model in
+  paper) ramp=${RAMP:-0.5}; default_bin=$repo/build/liggghts
+         model_files=(-var contact_file ../common/contact_bond.in -var swell_file ../common/swell_fix.in) ;;
+  stock) ramp=${RAMP:-0}; default_bin=/usr/bin/liggghts
+         model_files=(-var contact_file ../common/contact_stock_sjkr.in -var swell_file ../common/swell_adapt_stock.in)
+         if [ "$ramp" != 0 ]; then
+           echo "reduced: RAMP = $ramp, but MODEL=stock (fix adapt) has no rate ramp; allowed: RAMP=0" >&2; exit 2
+         fi ;;
+  *) echo "reduced: MODEL = $model; allowed: paper, stock" >&2; exit 2 ;;
+esac
 t_mus=${T_MUS:-"10 50 100 500"}
 out=${OUT:-results_reduced}
 case $out in /*) ;; *) out=$here/$out ;; esac
 np=${NP:-2}
-liggghts=${LIGGGHTS:-$repo/build/liggghts}
+liggghts=${LIGGGHTS:-$default_bin}
 py=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
@@ -48,11 +62,11 @@ for t_mu in $t_mus; do
   run=$out/t_mu_$t_mu
   mkdir -p "$run"
   cp "$here/in.slaking2d" "$cache/specimen.data" "$run/"
-  echo "reduced: t_mu = $t_mu N, S = $speedup, ramp $ramp s, $np ranks"
+  echo "reduced: t_mu = $t_mu N, S = $speedup, ramp $ramp s, $np ranks, model $model"
   start=$(date +%s)
   (cd "$run" && mpirun -np "$np" "$liggghts" -in in.slaking2d -echo none -log log.liggghts \
      -var t_mu "$t_mu" -var speedup "$speedup" -var ramp "$ramp" -var thermo_every 20000 \
-     -var contact_file ../common/contact_bond.in -var swell_file ../common/swell_fix.in \
+     "${model_files[@]}" \
      > stdout.txt 2>&1) || { echo "reduced: run failed, see $run/stdout.txt" >&2; exit 1; }
   wall=$(( $(date +%s) - start ))
   echo "reduced: t_mu = $t_mu done in $wall s wall"
@@ -61,10 +75,11 @@ for t_mu in $t_mus; do
 done
 $py "$repo/postprocess/slaking2d.py" --compare "${runs[@]}" "${labels[@]}" \
   --speedup "$speedup" --png "$out/bonds_all.png" > "$out/compare.log"
-$py - "$out" "$speedup" "$ramp" "${walls[@]}" <<'PY'
+$py - "$out" "$speedup" "$ramp" "$model" "${walls[@]}" <<'PY'
 import json, os, sys
-out, speedup, ramp, walls = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4:]
-combined = {"speedup": speedup, "ramp_s": ramp, "runs": {}}
+out, speedup, ramp, model = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+walls = sys.argv[5:]
+combined = {"speedup": speedup, "ramp_s": ramp, "model": model, "runs": {}}
 for item in walls:
     t_mu, wall = item.split(":")
     with open(os.path.join(out, f"t_mu_{t_mu}", "results.json")) as f:
@@ -76,7 +91,8 @@ old = {}
 if os.path.exists(path):  # runs of other t_mu from an earlier call stay
     with open(path) as f:
         old = json.load(f)
-    if old.get("speedup") == speedup and old.get("ramp_s") == ramp:
+    if (old.get("speedup") == speedup and old.get("ramp_s") == ramp
+            and old.get("model", "paper") == model):
         old["runs"].update(combined["runs"])
         combined = old
 with open(path, "w") as f:
