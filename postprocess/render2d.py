@@ -22,8 +22,20 @@ def render(path, x, y, radius, values=None, label=None, title=None, scale=1e3,
 
     window: (xmin, xmax, ymin, ymax) in the input units, for enlarged views.
     """
-    x, y, radius = (np.asarray(v, float) * scale for v in (x, y, radius))
     fig, ax = plt.subplots(figsize=(size_inches, size_inches))
+    disks = draw(ax, x, y, radius, values=values, title=title, scale=scale, cmap=cmap,
+                 vmin=vmin, vmax=vmax, window=window)
+    if values is not None:
+        fig.colorbar(disks, ax=ax, shrink=0.8, label=label)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+
+
+def draw(ax, x, y, radius, values=None, title=None, scale=1e3, cmap="viridis", vmin=None,
+         vmax=None, window=None):
+    """Draws the disks into matplotlib axes `ax` (for multi-panel figures); returns the
+    collection, for a colour bar. Arguments as render()."""
+    x, y, radius = (np.asarray(v, float) * scale for v in (x, y, radius))
     d = 2 * radius
     disks = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.c_[x, y],
                               transOffset=ax.transData, linewidths=0.0)
@@ -33,7 +45,6 @@ def render(path, x, y, radius, values=None, label=None, title=None, scale=1e3,
         disks.set_array(np.asarray(values, float))
         disks.set_cmap(cmap)
         disks.set_clim(vmin, vmax)
-        fig.colorbar(disks, ax=ax, shrink=0.8, label=label)
     ax.add_collection(disks)
     if window is None:
         pad = 2 * radius.max()
@@ -48,8 +59,7 @@ def render(path, x, y, radius, values=None, label=None, title=None, scale=1e3,
     ax.set_ylabel(f"y ({unit})")
     if title:
         ax.set_title(title)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    return disks
 
 
 def main(argv=None):

@@ -15,6 +15,7 @@ bounding box) and the diameter of the largest circle inscribed in the void space
 A dense packing's pores are a fraction of a disk in size; a crack is many disks long.
 
     m = measure(x, y, radius)      # dict of floats, see the keys at the end of measure()
+    n = touching_pairs(x, y, radius, gap=0.0)   # pairs closer than the sum of radii + gap
 """
 from __future__ import annotations
 
@@ -27,6 +28,37 @@ def bounding_box(x, y, radius) -> dict:
     ymin, ymax = float(np.min(y - radius)), float(np.max(y + radius))
     return {"xmin": xmin, "xmax": xmax, "ymin": ymin, "ymax": ymax,
             "width": xmax - xmin, "height": ymax - ymin}
+
+
+def touching_pairs(x, y, radius, gap=0.0) -> int:
+    """Number of disk pairs whose centres are closer than the sum of their radii plus
+    `gap`: with gap = 0 the contacts of a frame, by the rule of compute contact/atom. A
+    small gap > 0 makes the count robust to rounded positions (dump files). Cell list of
+    side 2 max(radius) + gap, each pair tested once."""
+    x, y, radius = (np.asarray(v, float) for v in (x, y, radius))
+    if len(x) < 2:
+        return 0
+    if gap < 0:
+        raise ValueError(f"touching_pairs: gap = {gap}; allowed: gap >= 0")
+    side = 2 * float(radius.max()) + gap
+    ix = np.floor((x - x.min()) / side).astype(np.int64)
+    iy = np.floor((y - y.min()) / side).astype(np.int64)
+    cells = {}
+    for k, key in enumerate(zip(ix.tolist(), iy.tolist())):
+        cells.setdefault(key, []).append(k)
+    cells = {key: np.array(members) for key, members in cells.items()}
+    count = 0
+    for (cx, cy), a in cells.items():
+        for dx, dy in ((0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)):
+            b = cells.get((cx + dx, cy + dy))
+            if b is None:
+                continue
+            dist2 = (x[a, None] - x[None, b]) ** 2 + (y[a, None] - y[None, b]) ** 2
+            touch = dist2 < (radius[a, None] + radius[None, b] + gap) ** 2
+            if dx == 0 and dy == 0:
+                touch = np.triu(touch, 1)
+            count += int(touch.sum())
+    return count
 
 
 def rasterise(x, y, radius, pixel, margin):
