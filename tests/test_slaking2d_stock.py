@@ -44,9 +44,11 @@ def test_stock_series_runs_on_stock_binary_and_keeps_strong_block(series):
     log = (series / "stock" / f"t_mu_{STRONG}" / "log.liggghts").read_text()
     assert "contact_stock_sjkr.in: rest overlap" in log and "settle_stock_sjkr.in: " in log
     strong, weak = combined["runs"][STRONG], combined["runs"][WEAK]
-    # sjkr2 pulls every touching pair in; the strong block keeps all of them
+    # sjkr2 pulls every touching pair in; the strong block loses none of them in any phase
+    # (it may gain a few: any pair that comes to touch is cohesive at once)
     assert strong["bonds_initial"] > 100
-    assert strong["bonds_final"] == strong["bonds_initial"]
+    assert strong["bonds_initial"] <= strong["bonds_final"] <= 1.05 * strong["bonds_initial"]
+    assert all(p["net_loss"] <= 0 for p in strong["phase_losses"])
     # a cohesive block swells and shrinks as a whole: area x 1.1^2 at t = 2 s, back at 8 s
     areas = [s["area_change"] for s in strong["snapshots"]]
     assert len(areas) == 5
