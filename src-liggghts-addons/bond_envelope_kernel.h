@@ -13,6 +13,7 @@
 #define SLAKING_BOND_ENVELOPE_KERNEL_H
 
 #include <algorithm>
+#include "slaking_layout.h"
 
 namespace SlakingBond {
 
@@ -24,14 +25,6 @@ enum Envelope {
   ENVELOPE_CUTOFF = 1,
   // breaks only in tension; |Ft| slides at c + mu*max(Fn,0) and the bond survives
   ENVELOPE_SLIP = 2
-};
-
-// Bond state stored in the contact history (a double slot: keep exact integers).
-enum BondState {
-  BOND_NONE = 0,            // never bonded: an ordinary frictional contact
-  BOND_INTACT = 1,
-  BOND_BROKEN_TENSION = 2,  // broken for good; an ordinary frictional contact now
-  BOND_BROKEN_SHEAR = 3
 };
 
 struct EnvelopeParams {

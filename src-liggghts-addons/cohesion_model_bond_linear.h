@@ -6,22 +6,19 @@
     shear strength c_mu, Mohr-Coulomb envelope) for
       pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear
 
-    Where the bonded shear spring lives: in this model's own history slots
-    (bond_shear_*). Stock tangential history cannot carry a bond: it caps at
-    mu*|Fn| and forgets its spring at a gap. While a bond is intact this model
-    applies the bond's elastic shear force and the tangential viscous damping
-    -gammat*vt together, and tangential bond/history (tangential_model_bond_history.h)
-    does nothing for it. With stock tangential history (also accepted: the
-    same physics to rounding, slower) this model leaves the damping to it and
-    holds its spring at zero (its slots are set so that its own increment
-    lands on 0). An unbonded or broken contact never touches the stock slots:
-    it is exactly stock tangential history. On a shear break in compression
-    the capped bond spring is handed to the stock slots. The stock slots
-    follow this model's slots in the history (the cohesion model is
-    constructed right before the tangential one).
+    The physics of one bond step is bond_step_kernel.h (one kernel for
+    bonds in contact and at a gap); this class only gathers the pair's
+    kinematics from LIGGGHTS and applies the result. The slots it keeps are
+    listed in slaking_layout.h. The bond's shear spring is tangential
+    bond/history's own spring (stock tangential history cannot carry a
+    bond: it caps at mu*|Fn| and forgets its spring at a gap): while a bond
+    is intact this model advances it and applies its elastic force and the
+    tangential damping -gammat*vt, and tangential bond/history does nothing
+    for it. An unbonded or broken contact never reaches this model's force
+    code: it is exactly stock tangential history.
 
     Bonds form only through the form_bonds command (bond_linear_formation.h).
-    Physics: bond_envelope_kernel.h. Docs: docs/cohesion_bond_linear.txt.
+    Docs: docs/cohesion_bond_linear.txt.
 ------------------------------------------------------------------------- */
 
 #ifdef COHESION_MODEL
@@ -49,8 +46,9 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "neighbor.h"
 #include "pair_gran.h"
 #include "update.h"
-#include "bond_envelope_kernel.h"
+#include "bond_step_kernel.h"
 #include "bond_linear_formation.h"
+#include "slaking_layout.h"
 
 namespace MODEL_PARAMS
 {
@@ -71,29 +69,23 @@ namespace ContactModels {
     // smallest radius: room for one step's separation of a bond about to break
     static constexpr double MIN_REACH_MARGIN = 0.05;
 
-    // history slots, in this order
-    enum { SLOT_STATE = 0, SLOT_REF_OVERLAP, SLOT_SHEAR, SLOT_NORMAL_FORCE = SLOT_SHEAR + 3,
-           SLOT_TENSILE_CAPACITY, N_SLOTS };
-
   public:
     CohesionModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
       CohesionModelBase(lmp, hsetup, c),
-      cmb(c), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
+      cmb(c), shear_offset(-1), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
-      absolute_damping(false), tangential_damping(true), on_stock_tangential(false),
-      fix_events(NULL), fix_phase(NULL),
-      request(&SlakingBond::formation_request(lmp)), ntypes_1(0)
+      absolute_damping(false), tangential_damping(true), forming(false), reach_factor(0.),
+      fix_events(NULL), fix_phase(NULL), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
-      hsetup->add_history_value("bond_shear_x", "1");
-      hsetup->add_history_value("bond_shear_y", "1");
-      hsetup->add_history_value("bond_shear_z", "1");
       hsetup->add_history_value("bond_normal_force", "0");
       hsetup->add_history_value("bond_tensile_capacity", "0");
-      tangential_offset = history_offset + N_SLOTS;
       c->add_history_offset("bond_state", history_offset);
+      // the tangential model is built right after this one, so its three
+      // shear slots (the bond's spring) follow these
+      shear_offset = history_offset + SlakingBond::N_BOND_SLOTS;
     }
 
     void registerSettings(Settings & settings)
@@ -126,12 +118,11 @@ namespace ContactModels {
       if (cmb->is_wall()) return;  // walls are never bonded: nothing to read
 
       PairGran *pg = dynamic_cast<PairGran*>(force->pair);
-      on_stock_tangential = pg && pg->contact_match("tangential", "history");
       if (!pg || !pg->contact_match("normal", "hooke/stiffness") ||
-          !(on_stock_tangential || pg->contact_match("tangential", "bond/history")))
+          !pg->contact_match("tangential", "bond/history"))
         error->all(FLERR, "cohesion bond/linear requires 'model hooke/stiffness tangential "
-                   "bond/history' (the paper's linear springs; 'tangential history' also works, "
-                   "slower)");
+                   "bond/history' (the paper's linear springs; the bond's shear spring is "
+                   "tangential bond/history's)");
 
       registry.registerProperty("bondTensileStrength", &MODEL_PARAMS::createBondTensileStrength);
       registry.registerProperty("bondShearStrength", &MODEL_PARAMS::createBondShearStrength);
@@ -170,27 +161,28 @@ namespace ContactModels {
             error->all(FLERR, msg);
           }
           TypePair &t = type_pairs[a*ntypes_1 + b];
-          t.envelope.tensile_strength = tensile_strength[a][b];
-          t.envelope.shear_strength = shear_strength[a][b];
-          t.envelope.friction = coeff_frict[a][b];
-          t.envelope.envelope = envelope;
-          t.tensile_capacity = SlakingBond::tensile_capacity_at_zero_shear(t.envelope);
-          t.tensile_reach = tensile_strength[a][b]*force->nktv2p/k_n[a][b];
-          t.kn = k_n[a][b]/force->nktv2p;
-          t.kt = k_t[a][b]/force->nktv2p;
+          t.bond.envelope.tensile_strength = tensile_strength[a][b];
+          t.bond.envelope.shear_strength = shear_strength[a][b];
+          t.bond.envelope.friction = coeff_frict[a][b];
+          t.bond.envelope.envelope = envelope;
+          t.bond.kn = k_n[a][b]/force->nktv2p;
+          t.bond.kt = k_t[a][b]/force->nktv2p;
+          t.tensile_capacity = SlakingBond::tensile_capacity_at_zero_shear(t.bond.envelope);
+          t.tensile_reach = tensile_strength[a][b]/t.bond.kn;
           t.gamma_n = gamma_n[a][b];
           t.gamma_t = tangential_damping ? gamma_t[a][b] : 0.;
           max_reach = std::max(max_reach, gap_tolerance + t.tensile_reach);
         }
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
-      // factor 2 leaves room for particles shrinking during a run. Bonds check
-      // it again every step (check_reach). A reach beyond half the smallest
-      // radius (huge t_mu/kn) is not registered: it would blow the neighbour
-      // cutoff up to the box size; such bonds check their actual gap instead.
-      // A tiny reach (t_mu -> 0) gets a margin: a pair that jumps from overlap
-      // past the covered gap in one step is never seen at a gap, so its bond
-      // would vanish without being counted as broken (check_step guards it).
+      // factor 2 leaves room for particles shrinking during a run. Bonds are
+      // checked against it when they form and at each run's setup (check_reach).
+      // A reach beyond half the smallest radius (huge t_mu/kn) is not
+      // registered: it would blow the neighbour cutoff up to the box size;
+      // such bonds check their actual gap instead. A tiny reach (t_mu -> 0)
+      // gets a margin: a pair that jumps from overlap past the covered gap in
+      // one step is never seen at a gap, so its bond would vanish without
+      // being counted as broken (check_step guards it).
       double rmin_local = 1e300, rmin = 1e300;
       for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
       MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -203,25 +195,31 @@ namespace ContactModels {
           "cohesion bond/linear", false));
       if (!fix_events) {
         const char *arg[] = {"bondEvents", "all", "property/atom", "bondEvents", "vector",
-                             "yes", "no", "no", "0.", "0.", "0.", "0.", "0."};
-        fix_events = modify->add_fix_property_atom(13, const_cast<char**>(arg), "cohesion bond/linear");
+                             "yes", "no", "no", "0.", "0.", "0.", "0.", "0.", "0.", "0."};
+        fix_events = modify->add_fix_property_atom(8 + SlakingBond::N_BOND_EVENTS,
+                                                   const_cast<char**>(arg), "cohesion bond/linear");
       }
       fix_phase = modify->find_fix_style_strict("swell/shrink", 0);
+      forming = SlakingBond::formation_requested(modify);
     }
 
-    void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+    void beginPass(SurfacesIntersectData&, ForceData&, ForceData&)
+    {
+      // the contact distance factor is final once the run is set up
+      reach_factor = neighbor->contactDistanceFactor - 1.;
+    }
     void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
     void endSurfacesIntersect(SurfacesIntersectData&, ForceData&, ForceData&) {}
 
     // Overlapping surfaces. The normal model has applied kn*delta + damping.
     // Kept small so that it inlines into the pair loop: an unbonded or broken
-    // contact then costs one test of its state (bench/README.md, section 3).
+    // contact then costs one test of its state.
     void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
       if (sidata.is_wall || !sidata.contact_history) return;
       const double state = sidata.contact_history[history_offset];
       if (state == SlakingBond::BOND_INTACT ||
-          (state == SlakingBond::BOND_NONE && formation_requested(sidata)))
+          (state == SlakingBond::BOND_NONE && forming_now(sidata)))
         bonded_intersect(sidata, i_forces, j_forces);
     }
 
@@ -231,7 +229,7 @@ namespace ContactModels {
       if (scdata.is_wall || !scdata.contact_history) return;
       const double state = scdata.contact_history[history_offset];
       if (state == SlakingBond::BOND_INTACT ||
-          (state == SlakingBond::BOND_NONE && formation_requested(scdata))) {
+          (state == SlakingBond::BOND_NONE && forming_now(scdata))) {
         bonded_close(scdata, i_forces, j_forces);
       } else if (state != SlakingBond::BOND_NONE && scdata.contact_flags) {
         *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
@@ -239,84 +237,75 @@ namespace ContactModels {
     }
 
   private:
+    // The normal model has applied kn*overlap - gamman*vn with this pair's
+    // sidata.gammat-style damping: the bond adds its reference pre-load, its
+    // shear spring and the tangential damping.
     __attribute__((noinline))
     void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
       double * const hist = &sidata.contact_history[history_offset];
+      double * const shear = &sidata.contact_history[shear_offset];
       const bool update_history = sidata.computeflag && sidata.shearupdate;
-
-      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
-
-      double * const tangential_shear = &sidata.contact_history[tangential_offset];
-      const double dt = update->dt;
-      const double * const en = sidata.en;
-      double * const shear = &hist[SLOT_SHEAR];
-      if (update_history) advance_shear(shear, sidata.vtr1, sidata.vtr2, sidata.vtr3, en, dt);
+      if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
 
       const TypePair &t = type_pair(sidata.itype, sidata.jtype);
-      const SlakingBond::EnvelopeParams &p = t.envelope;
-      const double kn = sidata.kn, kt = sidata.kt;
-      const double fn_elastic = kn*(sidata.deltan - hist[SLOT_REF_OVERLAP]);
-      const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
-      const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, false);
-      check_reach(sidata, hist, t, 0.);
+      SlakingBond::BondKinematics k;
+      k.overlap = sidata.deltan;
+      k.vn = sidata.vn;
+      k.vt[0] = sidata.vtr1; k.vt[1] = sidata.vtr2; k.vt[2] = sidata.vtr3;
+      k.en[0] = sidata.en[0]; k.en[1] = sidata.en[1]; k.en[2] = sidata.en[2];
+      k.gamma_n = sidata.gamman;
+      k.gamma_t = sidata.gammat;
+      k.dt = update_history ? update->dt : 0.;
+      const SlakingBond::BondMemory m = memory(hist, shear);
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, m, k);
+      if (!update_history) check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
-      const double fn_reference = -kn*hist[SLOT_REF_OVERLAP];
+      const double fn_reference = -t.bond.kn*m.ref_overlap;
       sidata.Fn += fn_reference;
-      if (update_history && v.state != SlakingBond::BOND_INTACT) {
-        // shear break in compression (a tension break needs a gap): Fn stays,
-        // the stock spring takes the capped shear from the next increment on
-        for (int k = 0; k < 3; k++) tangential_shear[k] = v.shear_scale*shear[k];
-        tangential_shear[0] -= sidata.vtr1*dt;
-        tangential_shear[1] -= sidata.vtr2*dt;
-        tangential_shear[2] -= sidata.vtr3*dt;
-        record_break(sidata, hist, v.state);
+      if (r.state != SlakingBond::BOND_INTACT) {
+        // a shear break in compression (a tension break needs a gap): Fn
+        // stays, and the stock spring (these slots) goes on from the capped
+        // one; stock tangential history adds this step's increment next
+        if (update_history) {
+          for (int c = 0; c < 3; c++) shear[c] = r.shear[c] - k.vt[c]*update->dt;
+          record_break(sidata, hist, r.state);
+        }
         const double no_shear[3] = { 0., 0., 0. };
-        apply(sidata, fn_reference, no_shear, i_forces, j_forces);
+        apply(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
         return;
       }
-
-      if (sidata.computeflag) check_step(sidata, -sidata.deltan, sidata.vn, dt);
-      if (update_history) {
-        if (v.shear_scale != 1.)  // the slip envelope slides
-          for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
-        if (on_stock_tangential) {
-          // stock spring: its own increment of this step brings it to exactly 0
-          tangential_shear[0] = -sidata.vtr1*dt;
-          tangential_shear[1] = -sidata.vtr2*dt;
-          tangential_shear[2] = -sidata.vtr3*dt;
-        }
-      }
-      hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
-      const double scale = update_history ? -kt : -kt*v.shear_scale;
-      // the tangential damping, unless stock tangential history adds it
-      const double gammat = on_stock_tangential ? 0. : sidata.gammat;
-      const double ft[3] = { scale*shear[0] - gammat*sidata.vtr1, scale*shear[1] - gammat*sidata.vtr2,
-                             scale*shear[2] - gammat*sidata.vtr3 };
+      if (sidata.computeflag) check_step(sidata, -k.overlap, k.vn);
+      if (update_history)
+        for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
+      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-      apply(sidata, fn_reference, ft, i_forces, j_forces);
+      apply(sidata.en, fn_reference, r.ft, sidata.cri, sidata.crj, i_forces, j_forces);
     }
 
-    // an intact bond at a gap, or an unbonded pair while form_bonds runs
+    // an intact bond at a gap, or an unbonded pair while form_bonds runs:
+    // the bond is the only force, normal and tangential, elastic and viscous
     __attribute__((noinline))
     void bonded_close(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
     {
       double * const hist = &scdata.contact_history[history_offset];
-      const double r = std::sqrt(scdata.rsq);
-      const double deltan = scdata.radsum - r;
+      double * const shear = &scdata.contact_history[shear_offset];
+      const double r_dist = std::sqrt(scdata.rsq);
+      const double overlap = scdata.radsum - r_dist;
 
-      if (hist[SLOT_STATE] == SlakingBond::BOND_NONE) {
-        if (-deltan > gap_tolerance) return;
-        form_bond(scdata, hist, deltan);
+      if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) {
+        if (-overlap > gap_tolerance) return;
+        form_bond(scdata, hist, overlap);
       }
 
       const bool update_history = scdata.computeflag && scdata.shearupdate;
       const int i = scdata.i, j = scdata.j;
-      const int itype = scdata.itype, jtype = scdata.jtype;
-      const double rinv = 1./r;
-      const double en[3] = { scdata.delta[0]*rinv, scdata.delta[1]*rinv, scdata.delta[2]*rinv };
+      const TypePair &t = type_pair(scdata.itype, scdata.jtype);
+      SlakingBond::BondKinematics k;
+      k.overlap = overlap;
+      const double rinv = 1./r_dist;
+      for (int c = 0; c < 3; c++) k.en[c] = scdata.delta[c]*rinv;
 
       // relative velocity at the contact point (midpoint of the gap), as the
       // surface model computes it for overlapping pairs
@@ -325,69 +314,47 @@ namespace ContactModels {
       const double * const wi = atom->omega[i];
       const double * const wj = atom->omega[j];
       const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
-      const double vn = vr[0]*en[0] + vr[1]*en[1] + vr[2]*en[2];
-      const double cri = scdata.radi - 0.5*deltan;
-      const double crj = scdata.radj - 0.5*deltan;
+      k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
+      const double cri = scdata.radi - 0.5*overlap;
+      const double crj = scdata.radj - 0.5*overlap;
       double wr[3];
-      for (int k = 0; k < 3; k++) wr[k] = (cri*wi[k] + crj*wj[k])*rinv;
+      for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
       const double * const d = scdata.delta;
-      const double vtr[3] = {
-        vr[0] - vn*en[0] - (d[2]*wr[1] - d[1]*wr[2]),
-        vr[1] - vn*en[1] - (d[0]*wr[2] - d[2]*wr[0]),
-        vr[2] - vn*en[2] - (d[1]*wr[0] - d[0]*wr[1]) };
-
-      const double dt = update->dt;
-      double * const shear = &hist[SLOT_SHEAR];
-      if (update_history) advance_shear(shear, vtr[0], vtr[1], vtr[2], en, dt);
-
-      const TypePair &t = type_pair(itype, jtype);
-      const SlakingBond::EnvelopeParams &p = t.envelope;
-      const double kn = t.kn, kt = t.kt;
-      const double fn_elastic = kn*(deltan - hist[SLOT_REF_OVERLAP]);
-      const double ft_trial = kt*std::sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
-      const SlakingBond::BondVerdict v = SlakingBond::evaluate_bond(p, fn_elastic, ft_trial, true);
-      check_reach(scdata, hist, t, -deltan);
-
-      if (update_history && v.state != SlakingBond::BOND_INTACT) {
-        // any break at a gap: no force from now on
-        record_break(scdata, hist, v.state);
-        for (int k = 0; k < 3; k++) shear[k] = 0.;
-        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
-        return;
-      }
-      if (scdata.computeflag) check_step(scdata, -deltan, vn, dt);
-      if (update_history && v.shear_scale != 1.)  // the slip envelope slides
-        for (int k = 0; k < 3; k++) shear[k] *= v.shear_scale;
-      const double scale = update_history ? 1. : v.shear_scale;
+      k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
+      k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
+      k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
 
       // viscous damping as the normal and tangential models apply it in contact
       const double mi = atom->rmass[i], mj = atom->rmass[j];
-      const double meff = mi*mj/(mi + mj);
-      const double gn = absolute_damping ? t.gamma_n : meff*t.gamma_n;
-      const double gt = absolute_damping ? t.gamma_t : meff*t.gamma_t;
+      const double damping_mass = absolute_damping ? 1. : mi*mj/(mi + mj);
+      k.gamma_n = damping_mass*t.gamma_n;
+      k.gamma_t = damping_mass*t.gamma_t;
+      k.dt = update_history ? update->dt : 0.;
 
-      const double fn = fn_elastic - gn*vn;
-      double ft[3];
-      for (int k = 0; k < 3; k++) ft[k] = -kt*scale*shear[k] - gt*vtr[k];
-      hist[SLOT_NORMAL_FORCE] = fn_elastic;
-      hist[SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
-
-      // the tangential part makes the torques, about the contact point
-      const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
-      for (int k = 0; k < 3; k++) {
-        const double f = fn*en[k] + ft[k];
-        i_forces.delta_F[k] += f;
-        j_forces.delta_F[k] -= f;
-        i_forces.delta_torque[k] -= cri*tor[k];
-        j_forces.delta_torque[k] -= crj*tor[k];
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, memory(hist, shear), k);
+      if (!update_history) check_reach(scdata, hist, t, -overlap);
+      if (r.state != SlakingBond::BOND_INTACT) {
+        // any break at a gap: no force from now on
+        if (update_history) {
+          record_break(scdata, hist, r.state);
+          shear[0] = shear[1] = shear[2] = 0.;
+          if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
+        }
+        return;
       }
+      if (scdata.computeflag) check_step(scdata, -overlap, k.vn);
+      if (update_history)
+        for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
+      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
+
+      apply(k.en, r.fn_elastic + r.fn_damping, r.ft, cri, crj, i_forces, j_forces);
       scdata.has_force_update = true;
       if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
     }
 
     ContactModelBase *cmb;
-    int history_offset;
-    int tangential_offset;
+    int history_offset;  // first of this model's slots (slaking_layout.h)
+    int shear_offset;    // the shear spring: tangential bond/history's slots
     double **tensile_strength;
     double **shear_strength;
     double **coeff_frict;
@@ -395,25 +362,32 @@ namespace ContactModels {
     bool envelope_cutoff, envelope_slip;
     double gap_tolerance;
     bool absolute_damping, tangential_damping;
-    bool on_stock_tangential;  // tangential history, not bond/history: see the header
+    bool forming;         // form_bonds asked for bonds in this run (run 0)
+    double reach_factor;  // contact distance factor - 1, fixed within a run
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
-    SlakingBond::FormationRequest *request;  // stable: map elements never move
 
     // What a bond of a type pair needs each step, gathered at each run's init
     // from the properties: one look-up per bond instead of one per property.
     struct TypePair {
-      SlakingBond::EnvelopeParams envelope;
+      SlakingBond::BondParams bond;
       double tensile_capacity;  // at zero shear, for rolling_friction bond/width
       double tensile_reach;     // t_mu/kn: the gap at which a bond breaks in tension
-      double kn, kt;            // force/length
       double gamma_n, gamma_t;  // per unit m* (or absolute); gamma_t 0 with tangential_damping off
     };
     std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
     int ntypes_1;
 
     const TypePair &type_pair(int itype, int jtype) const { return type_pairs[itype*ntypes_1 + jtype]; }
+
+    static SlakingBond::BondMemory memory(const double *hist, const double *shear)
+    {
+      SlakingBond::BondMemory m;
+      m.ref_overlap = hist[SlakingBond::SLOT_REF_OVERLAP];
+      m.shear[0] = shear[0]; m.shear[1] = shear[1]; m.shear[2] = shear[2];
+      return m;
+    }
 
     void require_non_negative(const char *name, double value, int a, int b, const char *unit)
     {
@@ -424,21 +398,7 @@ namespace ContactModels {
       error->all(FLERR, msg);
     }
 
-    // incremental shear spring of tangential history, rotated into the tangent plane
-    static void advance_shear(double *shear, double v1, double v2, double v3,
-                              const double *en, double dt)
-    {
-      shear[0] += v1*dt;
-      shear[1] += v2*dt;
-      shear[2] += v3*dt;
-      const double rsht = shear[0]*en[0] + shear[1]*en[1] + shear[2]*en[2];
-      for (int k = 0; k < 3; k++) shear[k] -= rsht*en[k];
-    }
-
-    bool formation_requested(const SurfacesCloseData & d) const
-    {
-      return d.computeflag && request->active;
-    }
+    bool forming_now(const SurfacesCloseData & d) const { return forming && d.computeflag; }
 
     // Each pair is seen on both ranks when it straddles them (newton off):
     // count it where tag ordering says so, on the local atom i.
@@ -447,50 +407,55 @@ namespace ContactModels {
       return d.j < atom->nlocal || atom->tag[d.i] > atom->tag[d.j];
     }
 
-    // A new bond takes over the stock tangential spring, so forming it never
-    // changes a force; a gap bond records its gap as its stress-free reference.
+    // A new bond takes over the pair's shear spring (the same slots), so
+    // forming it never changes a force; a gap bond starts with none and
+    // records its gap as its stress-free reference.
     void form_bond(SurfacesCloseData & d, double *hist, double ref_overlap)
     {
-      double * const tangential_shear = &d.contact_history[tangential_offset];
-      hist[SLOT_STATE] = SlakingBond::BOND_INTACT;
-      hist[SLOT_REF_OVERLAP] = std::min(ref_overlap, 0.);
-      for (int k = 0; k < 3; k++) {
-        hist[SLOT_SHEAR + k] = ref_overlap < 0. ? 0. : tangential_shear[k];
-        tangential_shear[k] = 0.;
+      const TypePair &t = type_pair(d.itype, d.jtype);
+      hist[SlakingBond::SLOT_STATE] = SlakingBond::BOND_INTACT;
+      hist[SlakingBond::SLOT_REF_OVERLAP] = std::min(ref_overlap, 0.);
+      hist[SlakingBond::SLOT_TENSILE_CAPACITY] = t.tensile_capacity;
+      if (ref_overlap < 0.) {
+        double * const shear = &d.contact_history[shear_offset];
+        shear[0] = shear[1] = shear[2] = 0.;
       }
+      check_reach(d, hist, t, std::max(-ref_overlap, 0.));
       if (counts_here(d)) {
-        request->formed_local++;
-        if (ref_overlap < 0.) request->formed_at_gap_local++;
-        fix_events->array_atom[d.i][SlakingBond::EVENT_FORMED] += 1.;
+        double * const events = fix_events->array_atom[d.i];
+        events[SlakingBond::EVENT_FORMED] += 1.;
+        if (ref_overlap < 0.) events[SlakingBond::EVENT_FORMED_AT_GAP] += 1.;
       }
     }
 
     void record_break(SurfacesCloseData & d, double *hist, SlakingBond::BondState mode)
     {
-      hist[SLOT_STATE] = mode;
-      hist[SLOT_REF_OVERLAP] = 0.;  // a broken pair is an ordinary contact
-      hist[SLOT_NORMAL_FORCE] = 0.;
-      hist[SLOT_TENSILE_CAPACITY] = 0.;
+      hist[SlakingBond::SLOT_STATE] = mode;
+      hist[SlakingBond::SLOT_REF_OVERLAP] = 0.;  // a broken pair is an ordinary contact
+      hist[SlakingBond::SLOT_NORMAL_FORCE] = 0.;
+      hist[SlakingBond::SLOT_TENSILE_CAPACITY] = 0.;
       if (!counts_here(d)) return;
       double * const events = fix_events->array_atom[d.i];
       events[mode == SlakingBond::BOND_BROKEN_TENSION ? SlakingBond::EVENT_BROKEN_TENSION
                                                        : SlakingBond::EVENT_BROKEN_SHEAR] += 1.;
-      if (fix_phase) {
-        const int phase = static_cast<int>(fix_phase->compute_vector(0));
-        if (phase == SlakingBond::PHASE_SWELLING) events[SlakingBond::EVENT_BROKEN_SWELLING] += 1.;
-        if (phase == SlakingBond::PHASE_SHRINKING) events[SlakingBond::EVENT_BROKEN_SHRINKING] += 1.;
-      }
+      const int phase = fix_phase ? static_cast<int>(fix_phase->compute_vector(0))
+                                  : SwellShrink::NOT_STARTED;
+      events[phase == SwellShrink::SWELLING ? SlakingBond::EVENT_BROKEN_SWELLING
+             : phase == SwellShrink::SHRINKING ? SlakingBond::EVENT_BROKEN_SHRINKING
+             : SlakingBond::EVENT_BROKEN_OTHER] += 1.;
     }
 
     // An intact bond must stay within the contact distance until it breaks,
-    // or its history (the bond) would vanish uncounted. A bond that can open
-    // more than half the radius sum (huge t_mu/kn, not registered in full) is
-    // fine while its actual gap stays below half the covered distance: a pair
-    // moves far less than that in one step.
+    // or its history (the bond) would vanish uncounted. Checked when it forms
+    // and at each run's setup (the reach and the contact distance change only
+    // there). A bond that can open more than half the radius sum (huge
+    // t_mu/kn, not registered in full) is fine while its actual gap stays
+    // below half the covered distance: check_step follows it every step.
     void check_reach(const SurfacesCloseData & d, const double *hist, const TypePair &t, double gap)
     {
-      const double reach = -hist[SLOT_REF_OVERLAP] + t.tensile_reach;
-      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
+      const double reach = -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
+      const double cdf = neighbor->contactDistanceFactor;
+      const double covered = (cdf - 1.)*d.radsum;
       if (reach < covered) return;
       char msg[512];
       if (reach > 0.5*d.radsum) {
@@ -500,15 +465,14 @@ namespace ContactModels {
                  "covers for these radii; it would break only at a gap of %g m (reference gap + "
                  "t_mu/kn). Set 'neigh_modify contact_distance_factor %g' (or larger), or lower "
                  "bondTensileStrength.", atom->tag[d.i], atom->tag[d.j], gap, covered,
-                 neighbor->contactDistanceFactor, reach, 1. + 4.*gap/d.radsum);
+                 cdf, reach, 1. + 4.*gap/d.radsum);
         error->one(FLERR, msg);
       }
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
                "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
                "distance factor %g covers only %g m for these radii. Set 'neigh_modify "
                "contact_distance_factor %g' (or larger) before the run.",
-               atom->tag[d.i], atom->tag[d.j], reach, neighbor->contactDistanceFactor, covered,
-               1. + 2.*reach/d.radsum);
+               atom->tag[d.i], atom->tag[d.j], reach, cdf, covered, 1. + 2.*reach/d.radsum);
       error->one(FLERR, msg);
     }
 
@@ -518,36 +482,44 @@ namespace ContactModels {
     // Also checked in setup passes, where velocities set by the script are known.
     // A kinematic jump (fix move starting from rest) escapes it: compute
     // bond/stats then reports the vanished bond.
-    void check_step(const SurfacesCloseData & d, double gap, double vn, double dt)
+    void check_step(const SurfacesCloseData & d, double gap, double vn)
     {
-      const double covered = (neighbor->contactDistanceFactor - 1.)*d.radsum;
-      const double next_gap = gap + 2.*std::max(vn, 0.)*dt;
+      const double covered = reach_factor*d.radsum;
+      const double next_gap = gap + 2.*std::max(vn, 0.)*update->dt;
       if (next_gap < covered) return;
+      step_error(d, gap, vn);
+    }
+
+    __attribute__((noinline, cold))
+    void step_error(const SurfacesCloseData & d, double gap, double vn)
+    {
+      const double covered = reach_factor*d.radsum;
+      const double next_gap = gap + 2.*std::max(vn, 0.)*update->dt;
       char msg[512];
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and %d "
                "(gap %g m) separates by %g m per step and could leave the contact distance "
                "(%g m, contact distance factor %g) before it is evaluated again, losing the "
                "bond uncounted. Reduce the time step or set 'neigh_modify "
                "contact_distance_factor %g' (or larger).", atom->tag[d.i], atom->tag[d.j],
-               gap, vn*dt, covered, neighbor->contactDistanceFactor, 1. + 2.*next_gap/d.radsum);
+               gap, vn*update->dt, covered, reach_factor + 1., 1. + 2.*next_gap/d.radsum);
       error->one(FLERR, msg);
     }
 
-    // fn along the normal (no lever arm), ft in the tangent plane (makes the torques)
-    void apply(SurfacesIntersectData & sidata, double fn, const double *ft,
-               ForceData & i_forces, ForceData & j_forces)
+    // fn along the normal (no lever arm), ft in the tangent plane: it makes
+    // the torques, about the contact point (cri, crj from the centres)
+    static void apply(const double *normal, double fn, const double *ft, double cri, double crj,
+                      ForceData & i_forces, ForceData & j_forces)
     {
       // all values first, then the stores: the compiler cannot know that the
-      // force data do not overlap sidata (saves its run-time overlap checks)
-      const double en[3] = { sidata.en[0], sidata.en[1], sidata.en[2] };
-      const double cri = sidata.cri, crj = sidata.crj;
+      // force data do not overlap the inputs (saves its run-time overlap checks)
+      const double en[3] = { normal[0], normal[1], normal[2] };
       const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
       const double f[3] = { fn*en[0] + ft[0], fn*en[1] + ft[1], fn*en[2] + ft[2] };
-      for (int k = 0; k < 3; k++) {
-        i_forces.delta_F[k] += f[k];
-        j_forces.delta_F[k] -= f[k];
-        i_forces.delta_torque[k] -= cri*tor[k];
-        j_forces.delta_torque[k] -= crj*tor[k];
+      for (int c = 0; c < 3; c++) {
+        i_forces.delta_F[c] += f[c];
+        j_forces.delta_F[c] -= f[c];
+        i_forces.delta_torque[c] -= cri*tor[c];
+        j_forces.delta_torque[c] -= crj*tor[c];
       }
     }
   };

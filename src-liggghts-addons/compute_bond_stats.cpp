@@ -20,8 +20,7 @@
 #include <cstdio>
 #include "atom.h"
 #include "comm.h"
-#include "bond_envelope_kernel.h"
-#include "bond_linear_formation.h"
+#include "slaking_layout.h"
 #include "error.h"
 #include "fix_property_atom.h"
 #include "force.h"

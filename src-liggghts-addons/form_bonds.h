@@ -20,8 +20,12 @@ namespace LAMMPS_NS {
 
 class FormBonds : protected Pointers {
  public:
-  FormBonds(class LAMMPS *lmp) : Pointers(lmp) {}
+  FormBonds(class LAMMPS *lmp) : Pointers(lmp), fix_events(NULL) {}
   void command(int, char **);
+
+ private:
+  class FixPropertyAtom *fix_events;  // bondEvents: what the contact model counted
+  double count_events(int column);
 };
 
 }

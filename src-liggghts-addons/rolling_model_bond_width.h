@@ -30,8 +30,8 @@ ROLLING_MODEL(ROLLING_BOND_WIDTH,bond/width,21)
 #include "global_properties.h"
 #include "modify.h"
 #include "update.h"
-#include "bond_envelope_kernel.h"
 #include "rolling_resistance_kernel.h"
+#include "slaking_layout.h"
 
 namespace MODEL_PARAMS
 {
@@ -102,8 +102,8 @@ namespace ContactModels {
       const double * const hist = sidata.contact_history;
       const bool bonded = bond_intact(hist);
       const double fn_eff = bonded
-        ? SlakingRolling::effective_normal_force(bond_hist(hist)[BOND_NORMAL_FORCE], true,
-                                                 bond_hist(hist)[BOND_TENSILE_CAPACITY])
+        ? SlakingRolling::effective_normal_force(bond_hist(hist)[SlakingBond::SLOT_NORMAL_FORCE], true,
+                                                 bond_hist(hist)[SlakingBond::SLOT_TENSILE_CAPACITY])
         : SlakingRolling::effective_normal_force(sidata.Fn, false, 0.);
       step(sidata, sidata.en, fn_eff, i_forces, j_forces);
     }
@@ -121,17 +121,14 @@ namespace ContactModels {
       const double rinv = 1./std::sqrt(scdata.rsq);
       const double en[3] = { scdata.delta[0]*rinv, scdata.delta[1]*rinv, scdata.delta[2]*rinv };
       const double * const b = bond_hist(scdata.contact_history);
-      const double fn_eff = SlakingRolling::effective_normal_force(b[BOND_NORMAL_FORCE], true,
-                                                                   b[BOND_TENSILE_CAPACITY]);
+      const double fn_eff = SlakingRolling::effective_normal_force(b[SlakingBond::SLOT_NORMAL_FORCE], true,
+                                                                   b[SlakingBond::SLOT_TENSILE_CAPACITY]);
       step(scdata, en, fn_eff, i_forces, j_forces);
       scdata.has_force_update = true;
       if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_ROLLING_MODEL;
     }
 
   private:
-    // slots of cohesion bond/linear, relative to its bond_state slot
-    enum { BOND_NORMAL_FORCE = 5, BOND_TENSILE_CAPACITY = 6 };
-
     ContactModelBase *cmb;
     int history_offset;
     int bond_offset;

@@ -22,21 +22,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "slaking_layout.h"
 
 namespace SwellShrink {
-
-/* Phase codes; also the value of fix swell/shrink's global vector f_ID[1]. */
-enum Phase {
-  NOT_STARTED = 0,
-  SWELLING = 1,
-  DWELL_WET = 2,   // dwell after wetting (after a swelling phase)
-  SHRINKING = 3,
-  DWELL_DRY = 4,   // dwell after drying (after a shrinking phase)
-  FINISHED = 5
-};
-
-inline bool phase_is_idle(int phase)
-{ return phase != SWELLING && phase != SHRINKING; }
 
 /* The paper's linear schedule (Eq. 1-2) and its extensions.
    Sign convention of the paper: swelling strain is negative, so

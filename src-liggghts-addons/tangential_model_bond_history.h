@@ -9,17 +9,16 @@
     bonded, broken, or a wall) gets stock tangential history: the incremental
     shear spring capped at mu*|Fn|, viscous damping below the cap. This class
     derives from the stock model and calls it, so that part is the stock code
-    itself. An intact bond gets nothing here: cohesion bond/linear (called
-    just before this model) applies its elastic shear force (the bond's own
-    spring) and its tangential viscous damping -gammat*vt in one go. That is
-    the force the bond law has on stock tangential history, whose spring
-    cohesion bond/linear holds at zero so that it adds only the damping, but
-    without running the stock spring, its rotation and its Coulomb cap for
-    nothing.
+    itself. Its three shear slots are also the bond's shear spring: while a
+    bond is intact, cohesion bond/linear (called just before this model)
+    advances that spring, applies its elastic force and the tangential
+    damping, and keeps it at a gap, where stock tangential history would
+    zero it. A bond formed on a sheared contact thus takes the spring over
+    as it is, and a bond broken in shear under compression hands its capped
+    spring back to the stock model in place.
 
     The bond state is read after cohesion bond/linear has updated it this
-    step: a bond that broke in shear now is already a frictional contact
-    (its capped spring was handed to the stock slots).
+    step: a bond that broke in shear now is already a frictional contact.
 
     Docs: docs/tangential_bond_history.txt.
 ------------------------------------------------------------------------- */
@@ -34,7 +33,7 @@ TANGENTIAL_MODEL(TANGENTIAL_BOND_HISTORY,bond/history,21)
 #include "contact_models.h"
 #include "tangential_model_history.h"
 #include "error.h"
-#include "bond_envelope_kernel.h"
+#include "slaking_layout.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -72,6 +71,22 @@ namespace ContactModels {
       }
       // intact bond: its shear force and damping are cohesion bond/linear's
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_TANGENTIAL_MODEL;
+    }
+
+    // Apart: an intact bond keeps its spring (cohesion bond/linear acts on
+    // it). Any other pair ends as stock's (flag cleared, spring zeroed), but
+    // is written only if that changes it: a near pair is seen every step, and
+    // rewriting its clean history line would cost a write-back each time.
+    void surfacesClose(SurfacesCloseData & scdata, ForceData &, ForceData &)
+    {
+      double * const hist = scdata.contact_history;
+      if (hist && !scdata.is_wall && hist[bond_state_offset] == SlakingBond::BOND_INTACT) return;
+      if (scdata.contact_flags && (*scdata.contact_flags & CONTACT_TANGENTIAL_MODEL))
+        *scdata.contact_flags &= ~CONTACT_TANGENTIAL_MODEL;
+      if (!hist) return;
+      double * const shear = &hist[bond_state_offset + SlakingBond::N_BOND_SLOTS];
+      if (shear[0] != 0. || shear[1] != 0. || shear[2] != 0.)
+        shear[0] = shear[1] = shear[2] = 0.;
     }
 
   private:

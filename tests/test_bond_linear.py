@@ -6,6 +6,7 @@ import pytest
 
 import bond_scenes as sc
 from bond_scenes import D, KN, KT, MU
+from slaking_layout import history_column, history_names
 
 T_MU, C_MU = 100.0, 50.0
 PULL = 0.01    # m/s: 1e-9 m and 0.1 N of normal force per 1e-7 s step
@@ -212,7 +213,7 @@ run 1
 unfix spin
 fix integr all nve/sphere
 compute bs all bond/stats
-compute hs all reduce sum c_pl[3] c_pl[4] c_pl[5] c_pl[11] c_pl[12] c_pl[13]
+compute hs all reduce sum {' '.join(f'c_pl[{history_column(n, 1)}]' for n in ('shearx', 'sheary', 'shearz', 'rolling_moment_x', 'rolling_moment_y', 'rolling_moment_z'))}
 variable es equal 0.5*{KT}*(c_hs[1]^2+c_hs[2]^2+c_hs[3]^2)
 variable er equal 0.5*(c_hs[4]^2+c_hs[5]^2+c_hs[6]^2)/{k_roll!r}
 variable delta equal {D}-sqrt((x[2]-x[1])^2+(y[2]-y[1])^2+(z[2]-z[1])^2)
@@ -285,16 +286,18 @@ def test_serial_two_ranks_and_restart_agree(run_liggghts):
 
 def test_per_bond_local_output(run_liggghts):
     """compute pair/gran/local ... history gives per-bond rows a dump local writes: with
-    'pos id force history' the bond state is column 13 and its elastic Fn column 18."""
-    cols = " ".join(f"c_pl[{k}]" for k in range(1, 26))
+    'pos id force history' the history starts at column 13 (bond state first), and the
+    bond's elastic Fn is where slaking_layout says."""
+    ncols = 12 + len(history_names())
+    cols = " ".join(f"c_pl[{k}]" for k in range(1, ncols + 1))
     script = sc.lattice_script(thermal=1.0, steps=100).replace(
         "thermo 50", "thermo 50\ncompute pl all pair/gran/local pos id force history\n"
         f"dump bonds all local 100 bonds.dump {cols}\n"
-        f"dump_modify bonds format \"{' '.join(['%.15g'] * 25)}\"")
+        f"dump_modify bonds format \"{' '.join(['%.15g'] * ncols)}\"")
     run = run_liggghts(script)
     text = (run.workdir / "bonds.dump").read_text().split("ITEM: ENTRIES")[-1].splitlines()[1:]
     rows = np.array([[float(v) for v in line.split()] for line in text if line.strip()])
-    state, fn_bond = rows[:, 12], rows[:, 17]
+    state, fn_bond = rows[:, 12], rows[:, history_column('bond_normal_force', 13) - 1]
     end = step_row(run, 100)
     assert (state == 1).sum() == end["bs[1]"]
     assert set(np.unique(state)) <= {0.0, 1.0, 2.0, 3.0}

@@ -89,20 +89,18 @@ def sliding_contacts(run):
 @pytest.mark.parametrize("rolling", ["off", "bond/width"])
 def test_unbonded_contacts_are_stock_tangential_history(run_liggghts, rolling):
     """Same binary, bit for bit: the bond law (bond/history + bond/linear, floor included)
-    with no bond formed, the bond law on stock tangential history, and stock
-    tangential history without the bond model. The rolling model acts alike in all."""
+    with no bond formed, and stock tangential history without the bond model. The rolling
+    model acts alike in both."""
     ours = run_liggghts(sliding_script("bond/history", "bond/linear", rolling), subdir="ours")
-    on_stock = run_liggghts(sliding_script("history", "bond/linear", rolling), subdir="on_stock")
     stock = run_liggghts(sliding_script("history", "off", rolling), subdir="stock")
-    a, b, c = ours.last_thermo(), on_stock.last_thermo(), stock.last_thermo()
+    a, c = ours.last_thermo(), stock.last_thermo()
     # the scene exercises the contact law: friction spins the spheres up, contacts slide
     assert a["er"][-1] > 1e-3 * a["KinEng"].max() > 0
     assert sliding_contacts(ours) >= 20
     for col in ("KinEng", "er", "zs", "vzs"):
-        assert np.array_equal(a[col], b[col]), col
         assert np.array_equal(a[col], c[col]), col
-    final = [(r.workdir / "atoms.dump").read_text() for r in (ours, on_stock, stock)]
-    assert final[0] == final[1] == final[2]
+    final = [(r.workdir / "atoms.dump").read_text() for r in (ours, stock)]
+    assert final[0] == final[1]
 
 
 @pytest.mark.stock
@@ -120,7 +118,7 @@ def test_unbonded_bond_law_matches_debian_stock_binary(run_liggghts, stock_bin):
     np.testing.assert_allclose(xa[:, 1:4], xc[:, 1:4], rtol=1e-12, atol=0)
 
 
-# ------------------------------------------ bonded packing == bond law on stock history
+# ------------------------------------- bonded packing == a binary built before a change
 
 
 def bonded_packing(tangential, rolling, steps=750, speed=0.6):
@@ -160,17 +158,19 @@ run {steps}
 """
 
 
+REFERENCE = os.environ.get("SLAKING_REFERENCE_LIGGGHTS")
+
+
+@pytest.mark.skipif(not REFERENCE, reason="set SLAKING_REFERENCE_LIGGGHTS to another build "
+                    "(e.g. one from before a change of the bond code) to compare with it")
 @pytest.mark.parametrize("rolling", ["off", "bond/width"])
-def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
-    """The bond law with tangential bond/history (bond/linear adds an intact bond's damping
-    to its shear force) against the same law on stock tangential history, whose spring
-    bond/linear holds at zero so that the stock model adds the damping (the implementation
-    before bond/history): the same bond events, and positions, velocities and spins every
-    250 steps within 1e-10 of their largest magnitude. The two sum the same force terms in
-    another order, so they differ by rounding (measured: <= 3e-15 over these 750 steps; in
-    this colliding packing the difference grows past 1e-10 by step 1250)."""
-    new = run_liggghts(bonded_packing("bond/history", rolling), subdir="bond_history")
-    ref = run_liggghts(bonded_packing("history", rolling), subdir="history")
+def test_bonded_packing_equals_a_reference_binary(run_liggghts, rolling):
+    """Optional, with two binaries: a damped, shaken, partly breaking bonded packing gives
+    the same bond events, and positions, velocities and spins every 250 steps within 1e-10
+    of their largest magnitude, as the reference build. A rewrite of the bond code that
+    sums the same terms in another order differs by rounding only."""
+    new = run_liggghts(bonded_packing("bond/history", rolling), subdir="new")
+    ref = run_liggghts(bonded_packing("bond/history", rolling), subdir="ref", binary=REFERENCE)
     assert "form_bonds: 104 bonds formed (32 of them across a gap)" in new.output
     a, b = new.last_thermo(), ref.last_thermo()
     # the scene has bonds that stay intact, and breaks of both kinds
@@ -191,31 +191,10 @@ def test_bonded_packing_equals_bond_law_on_stock_history(run_liggghts, rolling):
                                        atol=1e-10 * scale, err_msg=f"{name} at step {step}")
 
 
-REFERENCE = os.environ.get("SLAKING_REFERENCE_LIGGGHTS")
-
-
-@pytest.mark.skipif(not REFERENCE, reason="set SLAKING_REFERENCE_LIGGGHTS to a binary built "
-                    "before tangential bond/history to compare with it")
-def test_bonded_packing_equals_the_binary_before_bond_history(run_liggghts):
-    """Optional, with two binaries: the bond law on stock tangential history is bit for bit
-    what a binary built before tangential bond/history computes (that path is unchanged),
-    and the law with bond/history equals it to rounding, as above."""
-    old = run_liggghts(bonded_packing("history", "bond/width"), subdir="old", binary=REFERENCE)
-    same = run_liggghts(bonded_packing("history", "bond/width"), subdir="same")
-    new = run_liggghts(bonded_packing("bond/history", "bond/width"), subdir="new")
-    assert (same.workdir / "atoms.dump").read_text() == (old.workdir / "atoms.dump").read_text()
-    fa = read_dump_tables(new.workdir / "atoms.dump")
-    fb = read_dump_tables(old.workdir / "atoms.dump")
-    for step in fb:
-        scale = np.abs(fb[step][:, 1:10]).max(axis=0)
-        assert np.all(np.abs(fa[step][:, 1:10] - fb[step][:, 1:10]) <= 1e-10 * scale), step
-
-
 # ------------------------------------------------------ damping of an intact bond
 
 
-@pytest.mark.parametrize("tangential", ["bond/history", "history"])
-def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts, tangential):
+def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts):
     """A bonded pair sheared at constant speed v (atom 2 moved by fix move, atom 1 fixed,
     no rotation): Ft = kt*v*t + gammat*m*v, m* = m/2, the damping counted exactly once
     (not missing, not doubled). gammat is given per unit mass (absolute_damping off)."""
@@ -223,8 +202,7 @@ def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts, tange
     props = sc.properties(gammat=gammat)
     # overlapping by 1e-7 m (10 N): the pair stays in contact, the tangential model acts
     script = sc.pair_script(D - 1e-7, steps, velocity=(0.0, v, 0.0), dt=dt, rolling="off")
-    script = script.replace(sc.properties(), props).replace(
-        "tangential bond/history", f"tangential {tangential}")
+    script = script.replace(sc.properties(), props)
     run = run_liggghts(script)
     b, fn, ft, r = (run.last_thermo(),) + sc.normal_and_shear(run.last_thermo())
     assert np.all(b["bs[1]"] == 1)
@@ -241,6 +219,9 @@ def test_intact_bond_shear_force_is_spring_plus_damping_once(run_liggghts, tange
 # ---------------------------------------------------------------------- bad input
 
 BAD_COMBINATIONS = [
+    ("bond/linear on stock tangential history",
+     lambda s: s.replace("tangential bond/history", "tangential history"),
+     ["cohesion bond/linear requires", "tangential bond/history"]),
     ("bond/linear on no_history",
      lambda s: s.replace("tangential bond/history", "tangential no_history"),
      ["cohesion bond/linear requires", "tangential bond/history"]),

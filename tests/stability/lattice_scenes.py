@@ -4,9 +4,8 @@ n^3 spheres of diameter D on a simple cubic lattice of spacing D - overlap, so t
 nearest-neighbour pair overlaps by `overlap` (diagonal pairs are apart): 3*n^2*(n-1) bonds,
 each storing 0.5*kn*overlap^2 once form_bonds has bonded them with their pre-load (the
 documented choice of cohesion bond/linear). SI units, D = 1 mm, density 2600 kg/m^3.
-compute pairs (pair/gran/local id history delta) columns: 1-2 ids, 4 bond_state,
-5 bond_ref_overlap, 6-8 bond_shear, 9 bond_normal_force, 10 t_cap, 11-13 tangential
-history, 14-16 rolling moment, 17 overlap.
+compute pairs (pair/gran/local id delta history): 1-2 ids, 3 periodic flag, then the
+contact history from column 4 (postprocess/slaking_layout.py names it), then the overlap.
 """
 from __future__ import annotations
 
@@ -18,6 +17,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "postprocess"))
 from liggghts_io import read_dump_tables  # noqa: E402
+from slaking_layout import history_column, history_names  # noqa: E402
+
+# the bond columns the lattice dump writes, in this order (elastic_energy reads them)
+DUMP_SLOTS = ("bond_state", "bond_ref_overlap", "shearx", "sheary", "shearz",
+              "bond_normal_force", "rolling_moment_x", "rolling_moment_y", "rolling_moment_z")
+OVERLAP_COLUMN = 4 + len(history_names())
 
 D = 1e-3
 RHO = 2600.0
@@ -54,9 +59,8 @@ def lattice_script(n=4, overlap=5e-6, t_mu=1e-6, c_mu=1e-6, steps=1000, dt=1e-8,
                             ("rollingWidthRatio", ROLLING_WIDTH_RATIO)))
     dump = ""
     if dump_every:
-        dump = (f"dump bonds all local {dump_every} dump.bonds c_pairs[1] c_pairs[2] c_pairs[4] "
-                "c_pairs[5] c_pairs[6] c_pairs[7] c_pairs[8] c_pairs[9] c_pairs[14] "
-                "c_pairs[15] c_pairs[16]\n"
+        dump = (f"dump bonds all local {dump_every} dump.bonds c_pairs[1] c_pairs[2] "
+                + " ".join(f"c_pairs[{history_column(n, 4)}]" for n in DUMP_SLOTS) + "\n"
                 f'dump_modify bonds format "%.0f %.0f' + " %.17g" * 9 + '"\n')
     return f"""units si
 atom_style sphere
@@ -82,8 +86,8 @@ fix integr all nve/sphere
 compute bs all bond/stats
 compute erot all erotate/sphere
 compute pairs all pair/gran/local id delta history
-compute dmax all reduce max c_pairs[17]
-compute dmin all reduce min c_pairs[17]
+compute dmax all reduce max c_pairs[{OVERLAP_COLUMN}]
+compute dmin all reduce min c_pairs[{OVERLAP_COLUMN}]
 variable speed atom sqrt(vx*vx+vy*vy+vz*vz)
 compute vmax all reduce max v_speed
 {extra}{dump}thermo_style custom step atoms ke c_erot c_vmax c_dmax c_dmin c_bs[1] c_bs[2] c_bs[3] c_bs[6]

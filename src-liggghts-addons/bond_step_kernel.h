@@ -1,0 +1,113 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    One step of an intact linear contact bond: params + memory + kinematics
+    in, forces + new memory + verdict out. The one kernel that cohesion
+    bond/linear calls for bonds in contact and at a gap alike, and that the
+    unit tests (tests/unit/test_bond_step.cpp) call directly. Pure: no
+    LIGGGHTS includes, no side effects.
+
+    Signs: en points from j to i; vn = (v_i - v_j).en > 0 is separation;
+    overlap > 0 in contact, < 0 a gap; fn > 0 is compression (pushes i
+    along +en). The shear spring is the incremental one of LIGGGHTS'
+    tangential history (increment, then rotation into the tangent plane),
+    so a bond formed on a sheared contact carries its spring on unchanged.
+------------------------------------------------------------------------- */
+
+#ifndef SLAKING_BOND_STEP_KERNEL_H
+#define SLAKING_BOND_STEP_KERNEL_H
+
+#include <cmath>
+#include "bond_envelope_kernel.h"
+
+namespace SlakingBond {
+
+// What a bond of one type pair is made of.
+struct BondParams {
+  EnvelopeParams envelope;
+  double kn, kt;            // normal and shear stiffness, N/m
+};
+
+// The relative motion of the pair this step.
+struct BondKinematics {
+  double overlap;           // radsum - r, m
+  double vn;                // normal relative velocity, m/s
+  double vt[3];             // tangential relative velocity at the contact point, m/s
+  double en[3];             // unit normal
+  double gamma_n, gamma_t;  // viscous damping of this pair, N*s/m (m* already applied)
+  double dt;                // time step; 0 in passes that must not change state
+};
+
+// What a bond remembers between steps.
+struct BondMemory {
+  double ref_overlap;       // overlap at which the bond is stress-free (<= 0)
+  double shear[3];          // shear spring displacement, m
+};
+
+struct BondStepResult {
+  BondState state;          // BOND_INTACT, or the mode it broke in this step
+  double fn_elastic;        // kn*(overlap - ref_overlap): the envelope's Fn
+  double fn_damping;        // -gamma_n*vn
+  double ft[3];             // shear force: elastic + damping (0 once broken)
+  double shear[3];          // the spring after this step; after a shear break in
+                            // compression, capped at the Coulomb limit mu*fn_elastic
+};
+
+// Incremental shear spring: add this step's tangential displacement, then
+// rotate the spring into the current tangent plane (as tangential history).
+inline void advance_shear_spring(double *shear, const double *vt, const double *en, double dt)
+{
+  shear[0] += vt[0]*dt;
+  shear[1] += vt[1]*dt;
+  shear[2] += vt[2]*dt;
+  const double normal_part = shear[0]*en[0] + shear[1]*en[1] + shear[2]*en[2];
+  shear[0] -= normal_part*en[0];
+  shear[1] -= normal_part*en[1];
+  shear[2] -= normal_part*en[2];
+}
+
+// One step of an intact bond. A break drops every force to zero, except a
+// shear break in compression: Fn stays and the spring is capped at the
+// Coulomb limit, from which an ordinary frictional contact goes on.
+inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const BondKinematics &k)
+{
+  BondStepResult r;
+  for (int c = 0; c < 3; c++) r.shear[c] = m.shear[c];
+  if (k.dt > 0.) advance_shear_spring(r.shear, k.vt, k.en, k.dt);
+
+  r.fn_elastic = p.kn*(k.overlap - m.ref_overlap);
+  r.fn_damping = -k.gamma_n*k.vn;
+  const double spring_sq = r.shear[0]*r.shear[0] + r.shear[1]*r.shear[1] + r.shear[2]*r.shear[2];
+  // Most bonds are well inside the envelope: decide that on squares, with
+  // no square root in the way; only a bond at its limit needs |Ft| itself.
+  const double limit = shear_limit(p.envelope, r.fn_elastic);
+  BondVerdict v;
+  if (r.fn_elastic >= -p.envelope.tensile_strength && limit >= 0. &&
+      p.kt*p.kt*spring_sq <= limit*limit) {
+    v.state = BOND_INTACT;
+    v.normal_scale = v.shear_scale = 1.;
+  } else {
+    v = evaluate_bond(p.envelope, r.fn_elastic, p.kt*std::sqrt(spring_sq), k.overlap < 0.);
+  }
+  r.state = v.state;
+  if (v.shear_scale != 1.)
+    for (int c = 0; c < 3; c++) r.shear[c] *= v.shear_scale;
+
+  if (v.state != BOND_INTACT) {
+    r.fn_damping = 0.;
+    r.ft[0] = r.ft[1] = r.ft[2] = 0.;
+    if (v.normal_scale == 0.) {
+      r.fn_elastic = 0.;
+      r.shear[0] = r.shear[1] = r.shear[2] = 0.;
+    }
+    return r;
+  }
+  const double minus_kt = -p.kt;
+  for (int c = 0; c < 3; c++) r.ft[c] = minus_kt*r.shear[c] - k.gamma_t*k.vt[c];
+  return r;
+}
+
+}  // namespace SlakingBond
+
+#endif

@@ -1,0 +1,72 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    The one place that says how slaking state is stored and coded: a bond's
+    state codes and contact-history slots, the columns of the per-atom
+    property bondEvents, and the phase codes of fix swell/shrink. Every
+    style that reads them includes this header; Python reads the values
+    from this file (postprocess/slaking_layout.py), so nothing is copied.
+    No LIGGGHTS includes.
+------------------------------------------------------------------------- */
+
+#ifndef SLAKING_LAYOUT_H
+#define SLAKING_LAYOUT_H
+
+namespace SlakingBond {
+
+// Bond state stored in the contact history (a double slot: exact integers).
+enum BondState {
+  BOND_NONE = 0,            // never bonded: an ordinary frictional contact
+  BOND_INTACT = 1,
+  BOND_BROKEN_TENSION = 2,  // broken for good; an ordinary frictional contact now
+  BOND_BROKEN_SHEAR = 3
+};
+
+// History slots of cohesion bond/linear, relative to its first slot, which
+// is registered under the name "bond_state" (ContactModelBase::get_history_offset).
+// The bond's shear spring is not here: it is the tangential model's own
+// spring (tangential bond/history), whose three slots follow these.
+enum BondSlot {
+  SLOT_STATE = 0,
+  SLOT_REF_OVERLAP = 1,   // overlap at which the bond is stress-free (<= 0: formed at a gap)
+  SLOT_NORMAL_FORCE = 2,  // the bond's elastic normal force of the last step (> 0 compression)
+  SLOT_TENSILE_CAPACITY = 3,  // tension it carries at zero shear (rolling_friction bond/width)
+  N_BOND_SLOTS = 4
+};
+
+// Columns of the per-atom property bondEvents (fix property/atom, restart yes).
+// Events are counted on one atom of each pair, so sums over atoms count pairs.
+// Every break is in exactly one of swelling, shrinking or other.
+enum BondEventColumn {
+  EVENT_FORMED = 0,
+  EVENT_BROKEN_TENSION = 1,
+  EVENT_BROKEN_SHEAR = 2,
+  EVENT_BROKEN_SWELLING = 3,
+  EVENT_BROKEN_SHRINKING = 4,
+  EVENT_BROKEN_OTHER = 5,   // no swell/shrink fix, or its schedule dwelling or over
+  EVENT_FORMED_AT_GAP = 6,  // of the bonds formed, those formed across a gap
+  N_BOND_EVENTS = 7
+};
+
+}  // namespace SlakingBond
+
+namespace SwellShrink {
+
+// Phase codes of fix swell/shrink: its global vector f_ID[1], and what the
+// bond law reads through Fix::compute_vector(0) to count breaks per phase.
+enum Phase {
+  NOT_STARTED = 0,
+  SWELLING = 1,
+  DWELL_WET = 2,   // dwell after wetting (after a swelling phase)
+  SHRINKING = 3,
+  DWELL_DRY = 4,   // dwell after drying (after a shrinking phase)
+  FINISHED = 5
+};
+
+inline bool phase_is_idle(int phase)
+{ return phase != SWELLING && phase != SHRINKING; }
+
+}  // namespace SwellShrink
+
+#endif
