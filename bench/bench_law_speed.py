@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""The bond law's speed against stock LIGGGHTS as a stock user runs the same scene, and
+against YADE's CohFrictMat (issue 11). A benchmark, not a test: it records its figures.
+
+    /usr/bin/python3 bench/bench_law_speed.py [--reps 3] [--steps 2000] [--dims 2d 3d]
+        [--procs 1 2] [--yade-steps 200] [--before-binary PATH] [--out NAME]
+
+Scenes (made once, cached in --specimens):
+  2d: the dense 100 x 100 mm specimen of input-scripts/specimen (10,531 disks, D uniform
+      0.8-1.2 mm, porosity 0.17, seed 1) resting on a floor wall under gravity;
+  3d: a simple-cubic block of 25^3 = 15,625 spheres (d 2 mm, neighbours overlapping by
+      1e-4 d) falling freely under gravity (no floor: YADE's wall contacts cannot carry its
+      cohesive law); YADE runs the same block.
+Springs as the paper (Sec. 4 and 5): kn 1e8 (2D) / 1e7 (3D) N/m, kt = kn/4, dt 5e-7 / 2e-7 s,
+damping ratio 0.05, mu 0.5; t_mu = 100 N, c_mu = 0 (2D) / 50 N (3D), b = 0.1: every bond stays intact in the timed run
+(checked: intact = formed at the end, else the run is rejected).
+
+Neighbour settings, stated beside every figure:
+  stock contestants: 'neighbor 0.1 d bin', 'neigh_modify delay 0' and nothing else: a static
+      bonded scene needs no more for stock, and no contact_distance_factor (stock's 1.0);
+  our law: the same skin and delay; it registers the contact distance factor it needs itself
+      (1 + the reach of its bonds; 1.05 here), as a user of it gets without asking.
+Contestants alternate within each repeat; ratios are taken between runs of one repeat, to
+Debian's stock plain 'hooke/stiffness tangential history' in that repeat. Times are
+LIGGGHTS' own "Loop time"; YADE's is the wall time of O.run(steps) inside YADE.
+Results: bench/results/<out>.json and a Markdown table on stdout.
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "bench"))
+from bench_throughput import LOOP, floor_level, specimen  # noqa: E402
+import liggghts_harness as harness  # noqa: E402  (bench_throughput put tests/ on the path)
+
+D = {"2d": 1e-3, "3d": 2e-3}
+KN = {"2d": 1e8, "3d": 1e7}
+DT = {"2d": 5e-7, "3d": 2e-7}
+RHO = 2600.0
+N3D = 25
+
+LAWS = {
+    "stock": "tangential history cohesion off rolling_friction off",
+    "sjkr_epsd2": "tangential history cohesion sjkr rolling_friction epsd2",
+    "bond": "tangential bond/history cohesion bond/linear rolling_friction off",
+    "paper": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
+}
+
+
+def mass(dim, d):
+    return RHO * (3.14159265 * d * d / 4 if dim == "2d" else 3.14159265 * d ** 3 / 6)
+
+
+def scene(dim, data, steps, law, bonds):
+    d, kn = D[dim], KN[dim]
+    m_star = mass(dim, d) / 2
+    gn = 2 * 0.05 * (kn / m_star) ** 0.5
+    gt = 2 * 0.05 * (kn / 4 / m_star) ** 0.5
+    lines = ["units si", "atom_style sphere", "atom_modify map array",
+             f"dimension {2 if dim == '2d' else 3}",
+             "boundary m m p" if dim == "2d" else "boundary m m m",
+             "newton off", "communicate single vel yes"]
+    if dim == "2d":
+        lines += [f"read_data {data}", f"set group all density {RHO}"]
+        floor = f"yplane {floor_level(data)!r}"
+        gravity = "0.0 -1.0 0.0"
+    else:
+        a = d * (1 - 1e-4)
+        lines += [f"lattice sc {a!r}", f"region box block 0 {N3D} 0 {N3D} -1 {N3D} units lattice",
+                  "create_box 1 box", f"region blk block 0 {N3D - 0.5} 0 {N3D - 0.5} 0 {N3D - 0.5} units lattice",
+                  "create_atoms 1 region blk", f"set group all diameter {d!r} density {RHO}"]
+        floor = None  # free fall: YADE's wall contacts have no ScGeom6D for the cohesive law
+        gravity = "0.0 0.0 -1.0"
+    lines += [
+        f"neighbor {0.1 * d!r} bin", "neigh_modify delay 0", f"timestep {DT[dim]}",
+        f"fix p_kn all property/global kn peratomtypepair 1 {kn}",
+        f"fix p_kt all property/global kt peratomtypepair 1 {kn / 4}",
+        f"fix p_gn all property/global gamman peratomtypepair 1 {gn!r}",
+        f"fix p_gt all property/global gammat peratomtypepair 1 {gt!r}",
+        "fix p_mu all property/global coefficientFriction peratomtypepair 1 0.5",
+        "fix p_tmu all property/global bondTensileStrength peratomtypepair 1 100",
+        f"fix p_cmu all property/global bondShearStrength peratomtypepair 1 {0 if dim == '2d' else 50}",
+        "fix p_b all property/global rollingWidthRatio peratomtypepair 1 0.1",
+        # sjkr + epsd2: the stock user's cohesion and rolling (mu_r = 2b, see docs)
+        "fix p_crf all property/global coefficientRollingFriction peratomtypepair 1 0.2",
+        "fix p_ced all property/global cohesionEnergyDensity peratomtypepair 1 1e5",
+        f"pair_style gran model hooke/stiffness {LAWS[law]}", "pair_coeff * *",
+    ]
+    if floor:
+        lines.append(f"fix floor all wall/gran model hooke/stiffness tangential history primitive type 1 {floor}")
+    lines += ["fix integrate all nve/sphere", f"fix weight all gravity 9.81 vector {gravity}"]
+    if dim == "2d":
+        lines.append("fix flat all enforce2d")
+    if bonds:
+        lines += ["form_bonds", "compute bs all bond/stats",
+                  "thermo_style custom step atoms ke c_bs[1] c_bs[6]"]
+    lines += [f"thermo {steps}", f"run {steps}"]
+    return "\n".join(lines) + "\n"
+
+
+def contestants(dim, data, steps, before):
+    s = lambda law, bonds=False: scene(dim, data, steps, law, bonds)  # noqa: E731
+    c = {
+        "stock_debian": dict(text=s("stock"), binary=harness.STOCK_BINARY),
+        "sjkr_epsd2_debian": dict(text=s("sjkr_epsd2"), binary=harness.STOCK_BINARY),
+        "stock_ours": dict(text=s("stock")),
+        "bond_none_formed": dict(text=s("bond")),
+        "bond_intact": dict(text=s("bond", True), bonds=True),
+        "paper_intact": dict(text=s("paper", True), bonds=True),
+    }
+    if before:
+        c["bond_intact_before"] = dict(text=s("bond", True), binary=before, bonds=True)
+        c["paper_intact_before"] = dict(text=s("paper", True), binary=before, bonds=True)
+    return c
+
+
+def run_liggghts(c, workdir, nprocs):
+    run = harness.run(c["text"], workdir, nprocs=nprocs, binary=c.get("binary") or harness.OUR_BINARY)
+    seconds, procs, steps, atoms = LOOP.findall(run.output)[-1]
+    if c.get("bonds"):
+        last = run.last_thermo()
+        intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
+        if not intact == formed > 0:
+            raise SystemExit(f"{workdir}: {intact} bonds intact of {formed} formed: not all intact")
+    return float(seconds), int(steps), int(atoms)
+
+
+YADE_SCRIPT = """
+import time
+from yade import utils
+n, d, steps = {n}, {d!r}, {steps}
+r = d / 2
+a = d * (1 - 1e-4)
+O.materials.append(CohFrictMat(young={young!r}, poisson=0.25, density={rho}, frictionAngle=0.4636,
+    normalCohesion={ncoh!r}, shearCohesion={scoh!r}, momentRotationLaw=True, isCohesive=True, etaRoll=0.1))
+for i in range(n):
+    for j in range(n):
+        for k in range(n):
+            O.bodies.append(utils.sphere((i * a, j * a, k * a), r))
+O.engines = [
+    ForceResetter(),
+    InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist={skin!r}),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()],
+                    [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)],
+                    [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=True)]),
+    NewtonIntegrator(damping=0.0, gravity=(0, 0, -9.81)),
+]
+O.dt = {dt!r}
+O.run(10, True)
+bonded = sum(1 for i in O.interactions if i.isReal and i.phys.cohesionBroken == False)
+t0 = time.time()
+O.run(steps, True)
+wall = time.time() - t0
+still = sum(1 for i in O.interactions if i.isReal and i.phys.cohesionBroken == False)
+print("YADE_RESULT", len(O.bodies), steps, wall, bonded, still)
+"""
+
+
+def run_yade(steps, workdir):
+    """YADE 2023.02 CohFrictMat on the 3D block, one thread; (seconds, steps, atoms)."""
+    d = D["3d"]
+    # kn = E*r for two equal spheres in YADE's FrictPhys: E = kn/r gives the same kn
+    young = KN["3d"] / (d / 2)
+    # strengths are stresses times r^2 (CohFrictMat): 100 N and 50 N as in LIGGGHTS
+    text = YADE_SCRIPT.format(n=N3D, d=d, steps=steps, young=young, rho=RHO,
+                              ncoh=100 / (d / 2) ** 2, scoh=50 / (d / 2) ** 2,
+                              skin=0.1 * d, dt=DT["3d"])
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "block.py").write_text(text)
+    out = subprocess.run(["yade", "-j1", "-n", "-x", "block.py"], cwd=workdir, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=3600).stdout
+    line = [l for l in out.splitlines() if l.startswith("YADE_RESULT")]
+    if not line:
+        raise SystemExit("YADE failed:\n" + out[-3000:])
+    _, atoms, steps, wall, bonded, still = line[-1].split()
+    if int(still) != int(bonded) or int(bonded) == 0:
+        raise SystemExit(f"YADE: {still} of {bonded} bonds intact at the end")
+    return float(wall), int(steps), int(atoms)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--dims", nargs="+", default=["2d", "3d"])
+    ap.add_argument("--procs", nargs="+", type=int, default=[1, 2])
+    ap.add_argument("--yade-steps", type=int, default=200, help="0: no YADE")
+    ap.add_argument("--before-binary", help="a build from before a change, timed alongside")
+    ap.add_argument("--specimens", default=str(Path.home() / ".cache" / "slaking-dem" / "bench"))
+    ap.add_argument("--out", default="law_speed")
+    args = ap.parse_args()
+
+    record = {"benchmark": __doc__.split("\n")[0], "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+              "machine": platform.node(), "cpu": platform.processor(),
+              "settings": {"stock": "neighbor 0.1 d bin, neigh_modify delay 0, contact_distance_factor 1.0 (default)",
+                           "ours": "neighbor 0.1 d bin, neigh_modify delay 0, contact_distance_factor registered by the law (1.05)"},
+              "steps": args.steps, "runs": {}}
+    with tempfile.TemporaryDirectory() as tmp:
+        for dim in args.dims:
+            data = specimen("2d", args.specimens) if dim == "2d" else None
+            cs = contestants(dim, data, args.steps, args.before_binary)
+            for nprocs in args.procs:
+                label = f"{dim}_np{nprocs}"
+                runs = {name: [] for name in cs}
+                for rep in range(args.reps):
+                    for name, c in cs.items():
+                        sec, steps, atoms = run_liggghts(c, Path(tmp) / f"{label}_{name}_{rep}", nprocs)
+                        runs[name].append(sec)
+                        print(f"[{label}] rep {rep + 1}/{args.reps} {name:20s} {sec:8.3f} s "
+                              f"{atoms * steps / sec / nprocs:.3g} particle-steps/s/core "
+                              f"(load {os.getloadavg()[0]:.1f})", flush=True)
+                    if dim == "3d" and nprocs == 1 and args.yade_steps:
+                        sec, ysteps, yatoms = run_yade(args.yade_steps, Path(tmp) / f"yade_{rep}")
+                        # per particle-step, scaled to the LIGGGHTS step count
+                        runs.setdefault("yade_cohfrictmat", []).append(sec * args.steps / ysteps)
+                        print(f"[{label}] rep {rep + 1}/{args.reps} yade_cohfrictmat     {sec:8.3f} s for "
+                              f"{ysteps} steps, {yatoms * ysteps / sec:.3g} particle-steps/s", flush=True)
+                ref = runs["stock_debian"]
+                summary = {}
+                for name, secs in runs.items():
+                    ratios = [s / r for s, r in zip(secs, ref)]
+                    summary[name] = {"seconds": secs,
+                                     "particle_steps_per_s_per_core": atoms * args.steps / statistics.median(secs) / nprocs,
+                                     "time_over_stock_plain": {"median": statistics.median(ratios),
+                                                               "min": min(ratios), "max": max(ratios)}}
+                record["runs"][label] = {"atoms": atoms, "procs": nprocs, "contestants": summary}
+                print(f"\n{label}: {atoms} particles, {args.steps} steps, {nprocs} rank(s)")
+                print("| contestant | particle-steps/s/core | time / Debian stock plain: median (min..max) |")
+                print("| --- | --- | --- |")
+                for name, s in summary.items():
+                    r = s["time_over_stock_plain"]
+                    print(f"| {name} | {s['particle_steps_per_s_per_core']:.3g} | "
+                          f"{r['median']:.2f} ({r['min']:.2f}..{r['max']:.2f}) |")
+                print(flush=True)
+    out = REPO / "bench" / "results" / f"{args.out}.json"
+    out.write_text(json.dumps(record, indent=2) + "\n")
+    print(f"written to {out}")
+
+
+if __name__ == "__main__":
+    main()
