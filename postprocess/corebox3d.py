@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+import gallery
 from liggghts_io import read_dump
 from results import write_results
 
@@ -238,6 +239,8 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         plot_states(initial, final, displacement, core_radius, core_length, mid[on_surface],
                     crack, run_dir / "corebox_states.png")
         plot_profile(edges, mean_all, mean_surface, run_dir / "corebox_profile.png")
+        for name in ("corebox_states.png", "corebox_profile.png"):
+            gallery.shrink(run_dir / name)
     return results
 
 

@@ -6,6 +6,7 @@
 
 For one run it writes into RUN_DIR:
   snapshot_t<paper time>.png  every dump frame, coloured by displacement from t = 0 (Fig. 6);
+  snapshots.png               all of them side by side, small enough to commit (gallery.py);
   enlarged_final.png          the last frame, a window `zoom` x the specimen's size
                               around its centre (Fig. 7);
   bonds.png                   bonded-contact count against paper time (Fig. 8a), and the
@@ -22,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+import gallery
 import render2d
 import specimen_measures
 from liggghts_io import read_dump
@@ -142,8 +144,12 @@ def analyse_run(run_dir, speedup, dt, zoom, results_name):
     frames = read_frames(run_dir)
     images = render_snapshots(run_dir, frames, dt, speedup, zoom)
     plot_counts([counts], [Path(run_dir).resolve().name], speedup, Path(run_dir) / "bonds.png")
+    # the figures a reader gets from git: full-size snapshots stay in the run folder
+    gallery.strip(run_dir)
+    for name in ("enlarged_final.png", "bonds.png"):
+        gallery.shrink(Path(run_dir) / name)
     bonds0, bonds_end = float(counts["bond_count"][0]), float(counts["bond_count"][-1])
-    results = {"speedup": speedup, "images": images + ["bonds.png"],
+    results = {"speedup": speedup, "images": images + ["bonds.png", "snapshots.png"],
                "snapshots": snapshot_measures(frames, speedup),
                "bonds_initial": bonds0, "bonds_final": bonds_end,
                "broken_fraction": (1 - bonds_end / bonds0) if bonds0 else 0.0,
@@ -167,6 +173,7 @@ def main(argv=None):
     if a.compare:
         labels = a.label or [Path(r).resolve().name for r in a.runs]
         plot_counts([read_counts(r) for r in a.runs], labels, a.speedup, a.png)
+        gallery.shrink(a.png)
         return
     for run in a.runs:
         r = analyse_run(run, a.speedup, a.dt, a.zoom, a.results)

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+import gallery
 import render2d
 import specimen_measures
 from results import write_results
@@ -234,6 +235,8 @@ def main(argv=None):
     plot_snapshots(table, labels, a.t_mu, a.time, a.out / f"side_by_side_t{a.time:g}.png")
     plot_counts(table, labels, a.t_mu, a.speedup, a.out / "side_by_side_counts.png")
     plot_deformation(table, labels, a.t_mu, a.out / "side_by_side_deformation.png")
+    for png in a.out.glob("side_by_side_*.png"):
+        gallery.shrink(png)
     numbers = summary(table, labels, a.t_mu, a.time)
     write_results(a.out / "side_by_side.json",
                   {"speedup": a.speedup, "paper_time": a.time, "contact_gap": a.contact_gap,

@@ -17,8 +17,9 @@
 # default 0.1, the paper's; smaller only for tests), CACHE (specimen folder, default
 # specimen_cache).
 # The specimen (seed 1; 10,531 disks at 0.1 m) is prepared once into CACHE and reused.
-# Writes OUT/t_mu_<T>/ (results.json, snapshot_t*.png, enlarged_final.png, bonds.png,
-# counts and logs), OUT/bonds_all.png and OUT/results.json (all runs, with wall times).
+# Writes OUT/t_mu_<T>/ (results.json, snapshots.png, enlarged_final.png, bonds.png,
+# counts and logs; the full-size snapshot_t*.png stay out of git), OUT/results.json (all
+# runs of this S, ramp and model, with wall times) and OUT/bonds_all.png (all those runs).
 # Large files (dumps, restarts) stay in the run folders; .gitignore keeps them out of git.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -57,7 +58,7 @@ fi
 mkdir -p "$out"
 # the scene includes ../common/*.in relative to where it runs
 ln -sfn "$repo/input-scripts/common" "$out/common"
-runs=() labels=() walls=()
+walls=()
 for t_mu in $t_mus; do
   run=$out/t_mu_$t_mu
   mkdir -p "$run"
@@ -71,10 +72,8 @@ for t_mu in $t_mus; do
   wall=$(( $(date +%s) - start ))
   echo "reduced: t_mu = $t_mu done in $wall s wall"
   $py "$repo/postprocess/slaking2d.py" "$run" --speedup "$speedup" > "$run/postprocess.log"
-  runs+=("$run") labels+=(--label "t_mu = $t_mu N") walls+=("$t_mu:$wall")
+  walls+=("$t_mu:$wall")
 done
-$py "$repo/postprocess/slaking2d.py" --compare "${runs[@]}" "${labels[@]}" \
-  --speedup "$speedup" --png "$out/bonds_all.png" > "$out/compare.log"
 $py - "$out" "$speedup" "$ramp" "$model" "${walls[@]}" <<'PY'
 import json, os, sys
 out, speedup, ramp, model = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
@@ -99,3 +98,9 @@ with open(path, "w") as f:
     json.dump(combined, f, indent=1)
 print("reduced: wrote", path)
 PY
+# the figure of the whole series: every t_mu in OUT/results.json, earlier calls' runs too
+series=$($py -c 'import json, sys; print(" ".join(sorted(json.load(open(sys.argv[1]))["runs"], key=float)))' "$out/results.json")
+runs=() labels=()
+for t_mu in $series; do runs+=("$out/t_mu_$t_mu") labels+=(--label "t_mu = $t_mu N"); done
+$py "$repo/postprocess/slaking2d.py" --compare "${runs[@]}" "${labels[@]}" \
+  --speedup "$speedup" --png "$out/bonds_all.png" > "$out/compare.log"
