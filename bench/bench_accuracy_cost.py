@@ -27,13 +27,16 @@ run_reduced.sh) instead of running it again. Runs already finished in --workdir 
 import argparse
 import json
 import os
-import re
 import shlex
 import subprocess
 import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
+from slaking_tools.logs import total_loop_time  # noqa: E402
+from slaking_tools.mpi import mpi_environment  # noqa: E402
+
 BIN = REPO / "build" / "liggghts"
 CASE = REPO / "input-scripts" / "slaking2d" / "in.slaking2d"
 RESULTS = REPO / "bench" / "results"
@@ -91,8 +94,7 @@ def run_case(run_dir, settings, workdir, prefix):
                          "-var", "swell_file", "../common/swell_fix.in", "-var", "thermo_every", "20000"]
         for name, value in settings.items():
             args += ["-var", name, repr(value)]
-        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-                   OMPI_MCA_rmaps_base_oversubscribe="1")
+        env = mpi_environment()
         print("running", run_dir.name, flush=True)
         with open(run_dir / "stdout.txt", "w") as out:
             subprocess.run(args, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env, check=True)
@@ -104,15 +106,15 @@ def run_case(run_dir, settings, workdir, prefix):
 
 def measure(run_dir, settings):
     log = (run_dir / "log.liggghts").read_text()
-    chunks = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
+    loop = total_loop_time(log)  # the checkpoint chunks summed
     res = json.loads((run_dir / "results.json").read_text())
     formed = res["bonds_initial"]
     broken = {f"cycle {p['cycle']} {p['phase']}": p["broken"] / formed for p in res["phase_losses"]}
     final = res["snapshots"][-1]
     return {
         "settings": settings, "run_dir": str(run_dir),
-        "loop_s": sum(float(c[0]) for c in chunks), "ranks": int(chunks[-1][1]),
-        "steps": sum(int(c[2]) for c in chunks), "atoms": int(chunks[-1][3]), "bonds_formed": formed,
+        "loop_s": loop.seconds, "ranks": loop.procs,
+        "steps": loop.steps, "atoms": loop.atoms, "bonds_formed": formed,
         "intact_fraction": res["bonds_final"] / formed,
         "broken_per_phase": [broken.get(p) for p in PHASES],
         "area_change": final["area_change"], "width_change": final["width_change"],

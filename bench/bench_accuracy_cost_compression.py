@@ -41,7 +41,10 @@ import numpy as np
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "postprocess"))
 from compression2d import read_curve, strength  # noqa: E402
-from liggghts_io import read_data  # noqa: E402
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
+from slaking_tools.logs import total_loop_time  # noqa: E402
+from slaking_tools.mpi import mpi_environment  # noqa: E402
+from slaking_tools.readers import read_data  # noqa: E402
 
 BIN = REPO / "build" / "liggghts"
 CASE = REPO / "input-scripts" / "compression2d"
@@ -104,9 +107,7 @@ def output_interval(height, v_platen, dt, strain_window=STRAIN_WINDOW):
 
 def parse_log(text):
     """Loop times, steps, atoms and the last loading thermo row of a LIGGGHTS screen output."""
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    if not loops:
-        raise ValueError("no 'Loop time' line in the output")
+    loop = total_loop_time(text)
     loading = False
     last_row = None
     for line in text.splitlines():
@@ -115,11 +116,8 @@ def parse_log(text):
             loading = words[:2] == ["Step", "Time"] and len(words) == len(THERMO)
         elif loading and len(words) == len(THERMO) and re.fullmatch(r"\d+", words[0]):
             last_row = dict(zip(THERMO, map(float, words)))
-    return {"loop_s": sum(float(t) for t, _, _, _ in loops),
-            "procs": int(loops[-1][1]),
-            "steps": sum(int(n) for _, _, n, _ in loops),
-            "atoms": int(loops[-1][3]),
-            "last_thermo": last_row}
+    return {"loop_s": loop.seconds, "procs": loop.procs, "steps": loop.steps,
+            "atoms": loop.atoms, "last_thermo": last_row}
 
 
 FIRST_CRACK_DROP = 0.1   # a fall of 10 % below the highest stress so far is a crack
@@ -141,13 +139,6 @@ def peak_measures(curve):
     crack = int(np.argmax(stress[:end]))
     return {**peak, "strain_at_95pct_peak": float(curve["strain"][first]),
             "first_crack_kPa": float(stress[crack]), "strain_at_first_crack": float(curve["strain"][crack])}
-
-
-def mpi_env():
-    env = dict(os.environ)
-    env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
-                "OMPI_MCA_btl_vader_single_copy_mechanism": "none"})
-    return env
 
 
 def run_case(workdir, specimen, settings, geometry, nprocs=1, strain_max=STRAIN_MAX):
@@ -173,7 +164,7 @@ def run_case(workdir, specimen, settings, geometry, nprocs=1, strain_max=STRAIN_
         args = [shutil.which("mpirun") or "mpirun", "-np", str(nprocs)] + args
     t0 = time.time()
     out = subprocess.run(args, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, env=mpi_env(), stdin=subprocess.DEVNULL)
+                         text=True, env=mpi_environment(), stdin=subprocess.DEVNULL)
     wall = time.time() - t0
     (workdir / "screen.txt").write_text(out.stdout)
     if out.returncode:

@@ -16,14 +16,14 @@ Usage: /usr/bin/python3 bench/bench_bond_law.py [--n 16] [--steps 2000] [--reps 
 """
 import argparse
 import json
-import re
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-import liggghts_harness as harness  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the repository root: slaking_tools
+from slaking_tools import harness  # noqa: E402
+from slaking_tools.logs import last_loop_time  # noqa: E402
 
 D, RHO = 1e-3, 2600.0
 
@@ -88,11 +88,6 @@ velocity all set v_vx v_vy 0.0
     return text
 
 
-def loop_time(output):
-    times = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", output)
-    return float(times[-1][0]) / int(times[-1][1])
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=16, help="lattice is n^3 spheres")
@@ -119,7 +114,7 @@ def main():
                               "H": intact == formed > 0}[c]
                     if not expect:
                         raise SystemExit(f"config {c}: {intact} intact of {formed} formed")
-                times[c].append(loop_time(run.output))
+                times[c].append(last_loop_time(run.output).seconds_per_step)
     names = {"A": "stock hooke/stiffness tangential history",
              "B": "bond/linear + bond/width, all bonds intact",
              "C": "bond/linear + bond/width, all bonds broken",

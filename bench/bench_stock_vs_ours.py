@@ -8,26 +8,15 @@ Writes bench/results/stock_vs_ours.json.
 import argparse
 import json
 import platform
-import re
 import statistics
 import sys
 import tempfile
 from datetime import datetime, timezone
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-import liggghts_harness as harness  # noqa: E402
-
-LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-
-
-def loop_time(output: str):
-    """(seconds, steps, atoms) of the last run in a LIGGGHTS output."""
-    matches = LOOP_TIME.findall(output)
-    if not matches:
-        raise RuntimeError("no 'Loop time' line in the output:\n" + output[-2000:])
-    seconds, _, steps, atoms = matches[-1]
-    return float(seconds), int(steps), int(atoms)
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the repository root: slaking_tools
+from slaking_tools import harness  # noqa: E402
+from slaking_tools.logs import last_loop_time  # noqa: E402
 
 
 def main():
@@ -44,7 +33,8 @@ def main():
             for name, binary in contestants.items():
                 result = harness.run(scene, Path(tmp) / f"{name}{rep}", binary=binary,
                                      variables={"nsteps": args.steps})
-                seconds, steps, atoms = loop_time(result.output)
+                loop = last_loop_time(result.output)
+                seconds, steps, atoms = loop.seconds, loop.steps, loop.atoms
                 times[name].append(seconds)
                 print(f"repeat {rep + 1}/{args.repeats} {name:5s}: {seconds:.3f} s "
                       f"({atoms * steps / seconds:.3g} particle-steps/s)", flush=True)

@@ -27,8 +27,9 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "tests"))
-import liggghts_harness as harness  # noqa: E402
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
+from slaking_tools import harness  # noqa: E402
+from slaking_tools.logs import last_loop_time  # noqa: E402
 
 D_INI = 0.00097  # on a 1 mm simple-cubic lattice: the packing jams at D/D_ini = 1.031
 
@@ -93,16 +94,13 @@ def variants(nsteps):
     }
 
 
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
 BUILDS = re.compile(r"Neighbor list builds = (\d+)")
 
 
 def run_once(binary, script, workdir):
     run = harness.run(script, workdir, binary=binary)
-    loops = LOOP.findall(run.output)
-    seconds, _, steps = loops[-1]
     builds = BUILDS.findall(run.output)
-    return float(seconds) / int(steps), int(builds[-1]) if builds else -1
+    return last_loop_time(run.output).seconds_per_step, int(builds[-1]) if builds else -1
 
 
 def main(argv=None):

@@ -36,8 +36,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "tests"))
-import liggghts_harness as harness  # noqa: E402
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
+from slaking_tools import harness  # noqa: E402
+from slaking_tools.logs import last_loop_time  # noqa: E402
 
 PACKINGS = {
     "2d": ["rect2d", "--width", "0.1", "--height", "0.1", "--seed", "1"],
@@ -47,7 +48,6 @@ D_MEAN = {"2d": 1e-3, "3d": 2.5e-3}
 # 2D as input-scripts/slaking2d; 3D as input-scripts/specimen/in.specimen3d (its spheres
 # are 100x lighter than the unit-thickness disks: 5e-7 s would be unstable)
 DT = {"2d": 5e-7, "3d": 2e-7}
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
 def specimen(dim, directory):
@@ -169,14 +169,14 @@ def scene(dim, data, steps, model="stock", bonds="none", size_change="none", gra
 
 def run_once(text, workdir, binary=None, nprocs=1, expect_bonds=None):
     run = harness.run(text, workdir, nprocs=nprocs, binary=binary or harness.OUR_BINARY)
-    seconds, procs, steps, atoms = LOOP.findall(run.output)[-1]
+    loop = last_loop_time(run.output)
     if expect_bonds is not None:
         last = run.last_thermo()
         intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
         ok = intact == formed > 0 if expect_bonds == "intact" else intact == 0 < formed
         if not ok:
             raise SystemExit(f"{workdir}: {intact} bonds intact of {formed} formed, expected {expect_bonds}")
-    return float(seconds), int(procs), int(steps), int(atoms)
+    return loop.seconds, loop.procs, loop.steps, loop.atoms
 
 
 def alternate(contestants, reps, tmp, label):
@@ -206,7 +206,7 @@ def callgrind_counts(contestants, dim, data, steps, tmp, maker):
         for n in (steps, 2 * steps):
             workdir = Path(tmp) / f"cg_{dim}_{name.strip('+').replace(' ', '_').replace('/', '_')}_{n}"
             run = harness.run(maker(dim, data, n)[name]["text"], workdir, binary=wrapper)
-            atoms = int(LOOP.findall(run.output)[-1][3])
+            atoms = last_loop_time(run.output).atoms
             text = subprocess.run(["callgrind_annotate", str(workdir / "cg.out")], text=True,
                                   stdout=subprocess.PIPE, stderr=subprocess.DEVNULL).stdout
             ir.append(int(re.search(r"([0-9,]+) \(100.0%\)\s+PROGRAM TOTALS", text).group(1).replace(",", "")))

@@ -18,8 +18,8 @@ from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from liggghts_io import read_dump  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: slaking_tools
+from slaking_tools.readers import read_dump  # noqa: E402
 
 VECTORS = {"velocity": ("vx", "vy", "vz"), "force": ("fx", "fy", "fz")}
 

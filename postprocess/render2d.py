@@ -8,6 +8,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 import matplotlib
 matplotlib.use("Agg")
@@ -66,7 +68,8 @@ def draw(ax, x, y, radius, values=None, title=None, scale=1e3, cmap="viridis", v
 
 
 def main(argv=None):
-    from liggghts_io import read_dump
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root
+    from slaking_tools.readers import read_dump
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dump")

@@ -19,15 +19,17 @@ Paper time is simulated time x speedup. Files of resumed runs (run tags) are mer
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 
-import gallery
-import render2d
-import specimen_measures
-from liggghts_io import read_dump
-from results import write_results
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: slaking_tools
+import gallery  # noqa: E402
+import render2d  # noqa: E402
+import specimen_measures  # noqa: E402
+from results import write_results  # noqa: E402
+from slaking_tools.readers import read_dump  # noqa: E402
 
 COUNT_COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
                  "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking")

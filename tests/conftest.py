@@ -4,8 +4,10 @@ from pathlib import Path
 
 import pytest
 
+# the repository root (slaking_tools) comes from pytest.ini's pythonpath; tests/ itself for
+# the scene helpers (bond_scenes) that tests/stability uses too
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import liggghts_harness as harness  # noqa: E402
+from slaking_tools import harness  # noqa: E402
 
 
 def pytest_configure(config):

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import liggghts_harness as harness
+from slaking_tools import harness
 
 SCENE = (Path(__file__).parent / "scenes" / "in.stock_packing").read_text()
 

@@ -32,7 +32,7 @@ def specimens(tmp_path_factory, liggghts_bin):
 
 
 def scene(tmp_path, case, specimen, liggghts_bin, **variables):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = tmp_path / case
     work.mkdir(parents=True)
     if not (tmp_path / "common").exists():

@@ -40,7 +40,7 @@ def case_folder(tmp_path, case, specimen):
 
 
 def test_reduced_compression_without_bonds_has_no_strength(tmp_path, liggghts_bin):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = case_folder(tmp_path, "compression2d", prepared(tmp_path, liggghts_bin, 0.04, 0.08))
     subprocess.run([sys.executable, str(SCRIPTS / "compression2d" / "make_platen_stl.py"),
                     "--half-width", "0.06", "--out", str(work / "platen.stl")], check=True)
@@ -56,7 +56,7 @@ def test_reduced_compression_without_bonds_has_no_strength(tmp_path, liggghts_bi
 
 
 def test_reduced_slaking_without_bonds_loses_its_shape(tmp_path, liggghts_bin):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = case_folder(tmp_path, "slaking2d", prepared(tmp_path, liggghts_bin, 0.1, 0.1))
     run = harness.run((work / "in.slaking2d").read_text(), work, binary=liggghts_bin,
                       variables={"speedup": 100, "thermo_every": 20000, "output_every": 500})

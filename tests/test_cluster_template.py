@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-import liggghts_harness as harness
+from slaking_tools.mpi import mpi_environment
 from test_compression2d import case_dir, disks_data
 
 REPO = Path(__file__).resolve().parent.parent
@@ -26,7 +26,7 @@ def job(work, liggghts_bin, job_id, strain_max, chain=0):
     fake_bin.mkdir(exist_ok=True)
     (fake_bin / "sbatch").write_text(f'#!/bin/sh\necho "$@" >> {work}/sbatch.calls\n')
     (fake_bin / "sbatch").chmod(0o755)
-    env = harness.mpi_environment()
+    env = mpi_environment()
     env.update({"PATH": f"{fake_bin}:{env['PATH']}", "SLURM_SUBMIT_DIR": str(work),
                 "SLURM_JOB_ID": str(job_id), "SLURM_NTASKS": "1", "CHAIN": str(chain),
                 "LIGGGHTS": str(liggghts_bin), "CASE_SCRIPT": "in.compression2d",

@@ -45,7 +45,7 @@ def case_dir(tmp_path, data, half_width=0.003):
 
 
 def run_case(work, liggghts_bin, **variables):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     script = (work / "in.compression2d").read_text()
     variables.setdefault("platen_half_width", 0.003)
     return harness.run(script, work, binary=liggghts_bin, variables=variables)
@@ -108,8 +108,8 @@ def test_tiny_specimen_runs_without_losing_disks(tmp_path, liggghts_bin):
     run = run_case(work, liggghts_bin, strain_max=0.002, platen_half_width=0.012,
                    thermo_every=200)
     atoms = run.last_thermo()["Atoms"]
-    import liggghts_io
-    assert atoms[0] == atoms[-1] == len(liggghts_io.read_data(spec / "specimen.data")["id"])
+    from slaking_tools import readers
+    assert atoms[0] == atoms[-1] == len(readers.read_data(spec / "specimen.data")["id"])
     curve = compression2d.read_curve(work)
     # constant platen speed: evenly spaced interval-averaged strains, ending at strain_max
     step = np.diff(curve["strain"])

@@ -98,7 +98,7 @@ run             3000
 
 
 def test_tiny_core_rests_in_box_between_end_walls(tmp_path, liggghts_bin):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     spec = tmp_path / "spec"
     subprocess.run([sys.executable, str(REPO / "input-scripts" / "specimen" / "prepare_specimen.py"),
                     "cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3",

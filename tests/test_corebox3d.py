@@ -13,7 +13,7 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 SCRIPTS = REPO / "input-scripts"
 sys.path.insert(0, str(REPO / "postprocess"))
-import liggghts_io  # noqa: E402
+from slaking_tools import readers  # noqa: E402
 
 COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
            "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking",
@@ -37,7 +37,7 @@ def tiny_core_box(tmp_path, liggghts_bin):
 
 
 def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = tiny_core_box(tmp_path, liggghts_bin)
     run = harness.run((SCRIPTS / "corebox3d" / "in.corebox3d").read_text(), work,
                       binary=liggghts_bin,
@@ -58,7 +58,7 @@ def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
     assert abs(c["f_end_lo"][-1]) < 0.1 * c["f_end_lo"][swelling].max()
     # at full swelling the core still fills the box between its end walls (later, at this
     # S, fragments thrown off by the fast schedule may leave over the walls)
-    frames = {f["timestep"]: f for f in liggghts_io.read_dump(work / "dump.0.particles")}
+    frames = {f["timestep"]: f for f in readers.read_dump(work / "dump.0.particles")}
     swollen = frames[25000]
     assert np.all(np.abs(swollen["z"]) + swollen["radius"] < 0.012 + 5e-6)
     for kind in ("particles", "bonds"):
@@ -70,7 +70,7 @@ def test_start_check_stops_at_stop_step_without_marking_the_run_finished(tmp_pat
     """stop_step (the full-scale start check): the paper's schedule (S = 1) runs to exactly
     that step, checkpoints on the way, and its last restart is stop.restart, so that
     run_case.sbatch does not take the run for finished; nothing is lost."""
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = tiny_core_box(tmp_path, liggghts_bin)
     run = harness.run((SCRIPTS / "corebox3d" / "in.corebox3d").read_text(), work,
                       binary=liggghts_bin,
@@ -100,7 +100,7 @@ def test_start_check_script_on_a_tiny_core(tmp_path, liggghts_bin):
     subprocess.run(["bash", str(SCRIPTS / "corebox3d" / "start_check_full.sh")], env=env,
                    check=True, capture_output=True)
     r = json.loads((tmp_path / "check" / "start_check.json").read_text())
-    data = liggghts_io.read_data(tmp_path / "check" / "spec" / "specimen.data")
+    data = readers.read_data(tmp_path / "check" / "spec" / "specimen.data")
     assert r["particles"] == r["atoms_end"] == len(data["id"])
     assert r["steps_run"] == 200 and r["last_chunk_steps"] == 100
     assert r["bonds_intact_end"] + r["bonds_broken_end"] == r["bonds_formed"] > 100

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "postprocess"))
-import liggghts_io  # noqa: E402
+from slaking_tools import logs, readers  # noqa: E402
 import render2d  # noqa: E402
 import results  # noqa: E402
 import specimen_measures as sm  # noqa: E402
@@ -48,12 +48,12 @@ run             200
 
 @pytest.fixture(scope="module")
 def free_flight(tmp_path_factory, liggghts_bin):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     return harness.run(FREE_FLIGHT, tmp_path_factory.mktemp("free_flight"), binary=liggghts_bin)
 
 
 def test_read_dump_frames_match_free_flight(free_flight):
-    frames = liggghts_io.read_dump(free_flight.workdir / "dump.particles")
+    frames = readers.read_dump(free_flight.workdir / "dump.particles")
     assert [f["timestep"] for f in frames] == [0, 50, 100, 150, 200]
     first = frames[0]
     assert len(first["id"]) == 100 and (np.diff(first["id"]) > 0).all()
@@ -66,7 +66,7 @@ def test_read_dump_frames_match_free_flight(free_flight):
 
 
 def test_read_log_thermo_is_energy_of_free_flight(free_flight):
-    block = liggghts_io.read_log(free_flight.workdir / "log.liggghts")[-1]
+    block = logs.read_log(free_flight.workdir / "log.liggghts")[-1]
     mass = math.pi * 5e-4 ** 2 * 2600  # disk mass: unit thickness
     assert block["Step"][-1] == 200 and len(block["Step"]) == 21
     assert block["KinEng"] == pytest.approx(np.full(21, 100 * 0.5 * mass * (0.01 ** 2 + 0.02 ** 2)),
@@ -74,7 +74,7 @@ def test_read_log_thermo_is_energy_of_free_flight(free_flight):
 
 
 def test_render_snapshot_of_run_writes_png(free_flight, tmp_path):
-    frame = liggghts_io.read_dump(free_flight.workdir / "dump.particles")[-1]
+    frame = readers.read_dump(free_flight.workdir / "dump.particles")[-1]
     out = tmp_path / "snap.png"
     render2d.render(out, frame["x"], frame["y"], frame["radius"], values=frame["vx"],
                     label="vx", title="t = 2 ms")
@@ -85,7 +85,7 @@ def test_read_data_reads_loose_packing_format(tmp_path):
     path = tmp_path / "two.data"
     path.write_text("title\n\n2 atoms\n1 atom types\n\n0 1 xlo xhi\n0 2 ylo yhi\n-1 1 zlo zhi\n"
                     "\nAtoms\n\n2 1 0.002 2600 0.5 0.5 0\n1 1 0.001 2600 0.2 0.3 0 0 0 0\n")
-    data = liggghts_io.read_data(path)
+    data = readers.read_data(path)
     assert list(data["id"]) == [1, 2]
     assert data["diameter"] == pytest.approx([0.001, 0.002])
     assert data["x"][0] == pytest.approx([0.2, 0.3, 0])

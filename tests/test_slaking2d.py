@@ -29,7 +29,7 @@ def specimen(tmp_path_factory, liggghts_bin):
 
 
 def run_scene(tmp_path, liggghts_bin, specimen, **variables):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = tmp_path / "slaking2d"
     work.mkdir()
     shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")

@@ -16,7 +16,7 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 SPECIMEN = REPO / "input-scripts" / "specimen"
 sys.path.insert(0, str(REPO / "postprocess"))
-import liggghts_io  # noqa: E402
+from slaking_tools import readers  # noqa: E402
 
 TINY_2D = ["rect2d", "--width", "0.012", "--height", "0.012"]
 TINY_3D = ["cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3"]
@@ -46,12 +46,12 @@ def assert_no_overlap(x, r, tol=0.0):
 
 def test_loose_2d_is_overlap_free_inside_box_and_fills_target(tmp_path):
     out = loose(tmp_path, TINY_2D + ["--solid-fraction", "0.84", "--initial-fraction", "0.4"])
-    data = liggghts_io.read_data(out.with_suffix(".data"))
+    data = readers.read_data(out.with_suffix(".data"))
     x, r = data["x"][:, :2], 0.5 * data["diameter"]
     assert_no_overlap(x, r)
     assert (x - r[:, None] >= 0).all() and (x + r[:, None] <= 0.012).all()
     assert (data["x"][:, 2] == 0).all()
-    growth = liggghts_io.read_vars(out.with_suffix(".vars"))["growth_factor"]
+    growth = readers.read_vars(out.with_suffix(".vars"))["growth_factor"]
     assert growth == pytest.approx(math.sqrt(0.84 / 0.4), rel=1e-12)
     final = data["diameter"] * growth
     assert final.min() >= 0.8e-3 and final.max() <= 1.2e-3
@@ -62,7 +62,7 @@ def test_loose_2d_is_overlap_free_inside_box_and_fills_target(tmp_path):
 
 def test_loose_3d_is_overlap_free_inside_cylinder(tmp_path):
     out = loose(tmp_path, TINY_3D)
-    data = liggghts_io.read_data(out.with_suffix(".data"))
+    data = readers.read_data(out.with_suffix(".data"))
     x, r = data["x"], 0.5 * data["diameter"]
     assert_no_overlap(x, r)
     assert (np.hypot(x[:, 0], x[:, 1]) + r <= 0.006 + 1e-15).all()
@@ -90,7 +90,7 @@ def test_specimen_2d_dense_reproducible(tmp_path, liggghts_bin):
     assert result["mean_diameter"] == pytest.approx(1e-3, rel=0.03)
     # the count follows from the box: 0.84 of 144 mm2 in disks of mean area 0.796 mm2
     assert 145 <= result["particles"] <= 160
-    data = liggghts_io.read_data(work / "specimen.data")
+    data = readers.read_data(work / "specimen.data")
     assert len(data["id"]) == result["particles"]
     x, r = data["x"][:, :2], 0.5 * data["diameter"]
     assert result["porosity"] == pytest.approx(1 - np.sum(math.pi * r ** 2) / 0.012 ** 2,
@@ -108,7 +108,7 @@ def test_specimen_3d_dense_inside_mould(tmp_path, liggghts_bin):
     work, result = prepare(tmp_path, liggghts_bin, TINY_3D, "core")
     # 6 spheres across: strong wall effect, far looser than the full-size core
     assert 0.35 < result["porosity"] < 0.55
-    data = liggghts_io.read_data(work / "specimen.data")
+    data = readers.read_data(work / "specimen.data")
     x, r = data["x"], 0.5 * data["diameter"]
     assert (np.hypot(x[:, 0], x[:, 1]) + r < 0.006 + 1e-6).all()
     assert (np.abs(x[:, 2]) + r < 0.012 + 1e-6).all()
@@ -120,9 +120,9 @@ def test_growth_restores_drawn_diameters_exactly_without_servo(tmp_path, liggght
     # reach the script): the diameters are then the drawn ones, to round-off
     work, result = prepare(tmp_path, liggghts_bin, TINY_2D, "noservo",
                            overrides=[("p_target", "1e30"), ("settle_steps", "10")])
-    loose_data = liggghts_io.read_data(work / "loose.data")
-    growth = liggghts_io.read_vars(work / "loose.vars")["growth_factor"]
-    final = liggghts_io.read_data(work / "specimen.data")
+    loose_data = readers.read_data(work / "loose.data")
+    growth = readers.read_vars(work / "loose.vars")["growth_factor"]
+    final = readers.read_data(work / "specimen.data")
     assert final["diameter"] == pytest.approx(loose_data["diameter"] * growth, rel=1e-10)
     # the default run's servo shrinks them a little
     _, default = prepare(tmp_path, liggghts_bin, TINY_2D, "default")

@@ -12,7 +12,7 @@ Known answers (write delta for the overlap, R* = D/4):
 import numpy as np
 import pytest
 
-from liggghts_harness import REPO
+from slaking_tools.paths import REPO
 
 INCLUDE = REPO / "input-scripts" / "common" / "contact_stock_sjkr.in"
 KN, KT, MU, D = 1.0e8, 2.5e7, 0.5, 1.0e-3

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
-from liggghts_io import read_dump_tables  # noqa: E402
+from slaking_tools.readers import read_dump_tables  # noqa: E402
 
 EXACT = 1e-12  # relative tolerance of "exact" diameters
 

@@ -16,7 +16,7 @@ import bond_scenes as sc
 from bond_scenes import D, KT, MU
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
-from liggghts_io import read_dump_tables  # noqa: E402
+from slaking_tools.readers import read_dump_tables  # noqa: E402
 
 # ------------------------------------------------- unbonded contacts == stock history
 

@@ -3,7 +3,7 @@ import subprocess
 
 import pytest
 
-import liggghts_harness as harness
+from slaking_tools import harness
 
 UNIT_TESTS = harness.REPO / "build" / "unit_tests"
 

@@ -11,7 +11,6 @@ log.liggghts and specimen.json (count, porosity, mean diameter, wall time, input
 """
 import argparse
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -20,16 +19,10 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
+sys.path.insert(0, str(REPO))  # slaking_tools
+from slaking_tools.mpi import mpi_environment, mpirun_prefix  # noqa: E402
+
 SCRIPT = {"rect2d": HERE / "in.specimen2d", "cylinder3d": HERE / "in.specimen3d"}
-
-
-def mpi_environment():
-    env = dict(os.environ)
-    for key, value in (("OMPI_ALLOW_RUN_AS_ROOT", "1"), ("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"),
-                       ("OMPI_MCA_rmaps_base_oversubscribe", "1"),
-                       ("OMPI_MCA_btl_vader_single_copy_mechanism", "none")):
-        env.setdefault(key, value)
-    return env
 
 
 def restore_disk_density(path, density=2600.0):
@@ -79,8 +72,7 @@ def main(argv=None):
            "-var", "out", "specimen"]
     for name, value in a.var:
         cmd += ["-var", name, value]
-    if a.np > 1:
-        cmd = [shutil.which("mpirun") or "mpirun", "-np", str(a.np)] + cmd
+    cmd = mpirun_prefix(a.np) + cmd
     with open(work / "screen.txt", "w") as screen:
         proc = subprocess.run(cmd, cwd=work, env=mpi_environment(), stdout=screen,
                               stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)

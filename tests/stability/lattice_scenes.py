@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "postprocess"))
-from liggghts_io import read_dump_tables  # noqa: E402
+from slaking_tools.readers import read_dump_tables  # noqa: E402
 
 D = 1e-3
 RHO = 2600.0

@@ -1,23 +1,15 @@
-"""Readers for what LIGGGHTS writes: data files, dump custom files, thermo logs.
+"""Readers for the files LIGGGHTS writes: data files, dump custom and dump local files.
 
     data = read_data("specimen.data")      # dict: id, type, diameter, density, x (n,3), box
     frames = read_dump("dump.particles")   # list of dicts: timestep, box, columns by name
-    blocks = read_log("log.liggghts")      # list of thermo blocks: column -> numpy array
+    values = read_vars("floor.vars")       # `variable NAME equal VALUE` lines
+Thermo blocks of a log: slaking_tools.logs.read_log.
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from liggghts_harness import parse_thermo  # noqa: E402  (one thermo parser for the repo)
-
-
-def read_log(path) -> list:
-    """Every thermo block of a LIGGGHTS log or screen output."""
-    return parse_thermo(Path(path).read_text(errors="replace"))
 
 
 def read_vars(path) -> dict:

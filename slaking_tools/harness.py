@@ -1,0 +1,66 @@
+"""Runs a LIGGGHTS binary on an input script in a folder and parses what it printed.
+
+    result = harness.run(script_text, workdir, nprocs=2, variables={"t_mu": 50})
+    result.last_thermo()["c_bs[1]"]     # the last thermo block's columns
+"""
+from __future__ import annotations
+
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .logs import parse_thermo
+from .mpi import mpi_environment, mpirun_prefix
+from .paths import OUR_BINARY, REPO, STOCK_BINARY  # noqa: F401  (harness.REPO etc.)
+
+
+@dataclass
+class Run:
+    """The outcome of one LIGGGHTS run."""
+    returncode: int
+    output: str
+    workdir: Path
+    thermo: list = field(default_factory=list)
+
+    @property
+    def log(self) -> str:
+        path = self.workdir / "log.liggghts"
+        return path.read_text(errors="replace") if path.exists() else self.output
+
+    def last_thermo(self) -> dict:
+        """Columns of the last thermo block, as numpy arrays."""
+        if not self.thermo:
+            raise AssertionError("the run printed no thermo output:\n" + self.output[-3000:])
+        return self.thermo[-1]
+
+    def error_message(self) -> str:
+        """The text of the first ERROR line LIGGGHTS printed, or ''."""
+        for line in self.output.splitlines():
+            if "ERROR" in line:
+                return line
+        return ""
+
+
+def run(script: str, workdir: Path, nprocs: int = 1, binary: Path = OUR_BINARY,
+        variables: dict | None = None, files: dict | None = None,
+        timeout: float = 900, check: bool = True) -> Run:
+    """Writes `script` to workdir/in.test (plus any `files`, name -> text) and runs it.
+
+    With check=True a non-zero exit raises, showing the end of the output.
+    """
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.test").write_text(script)
+    for name, text in (files or {}).items():
+        (workdir / name).write_text(text)
+    cmd = mpirun_prefix(nprocs) + [str(binary), "-echo", "screen", "-in", "in.test"]
+    for name, value in (variables or {}).items():
+        cmd += ["-var", str(name), str(value)]
+    proc = subprocess.run(cmd, cwd=workdir, env=mpi_environment(), stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, errors="replace", timeout=timeout,
+                          stdin=subprocess.DEVNULL)
+    result = Run(proc.returncode, proc.stdout, workdir, parse_thermo(proc.stdout))
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} exited {proc.returncode} in {workdir}:\n"
+                             + proc.stdout[-4000:])
+    return result

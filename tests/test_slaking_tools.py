@@ -1,0 +1,79 @@
+"""slaking_tools, the one Python package of the tools: its parsers on known text, and that
+every tool imports it from any working directory without reaching into tests/."""
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from slaking_tools import logs, mpi
+from slaking_tools.paths import REPO
+
+OUTPUT = """\
+Step Time KinEng c_bs[1]
+       0            0            0        17330
+     100        5e-05    1.5e-07        17329
+Loop time of 1.25 on 2 procs for 100 steps with 950 atoms
+
+Step Time KinEng c_bs[1]
+     100        5e-05    1.5e-07        17329
+     300      0.00015    2.5e-07        17000
+Loop time of 3.75 on 2 procs for 200 steps with 949 atoms
+"""
+
+
+def test_loop_times_each_run_and_summed():
+    times = logs.loop_times(OUTPUT)
+    assert times == [logs.LoopTime(1.25, 2, 100, 950), logs.LoopTime(3.75, 2, 200, 949)]
+    assert logs.last_loop_time(OUTPUT).seconds_per_step == pytest.approx(3.75 / 200)
+    total = logs.total_loop_time(OUTPUT)
+    assert (total.seconds, total.steps, total.atoms) == (5.0, 300, 949)
+
+
+def test_no_loop_time_is_an_error():
+    with pytest.raises(ValueError, match="no 'Loop time' line"):
+        logs.last_loop_time("ERROR: Illegal fix command\n")
+
+
+def test_thermo_blocks():
+    blocks = logs.parse_thermo(OUTPUT)
+    assert len(blocks) == 2
+    np.testing.assert_array_equal(blocks[1]["Step"], [100, 300])
+    np.testing.assert_array_equal(blocks[1]["c_bs[1]"], [17329, 17000])
+
+
+def test_mpi_environment_keeps_what_the_caller_set():
+    env = mpi.mpi_environment({"OMPI_MCA_rmaps_base_oversubscribe": "0", "PATH": "/bin"})
+    assert env["OMPI_MCA_rmaps_base_oversubscribe"] == "0"
+    assert env["OMPI_ALLOW_RUN_AS_ROOT"] == "1" and env["PATH"] == "/bin"
+    assert mpi.mpirun_prefix(1) == []
+    assert mpi.mpirun_prefix(3)[1:] == ["-np", "3"]
+    with pytest.raises(ValueError, match="nprocs = 0"):
+        mpi.mpirun_prefix(0)
+
+
+TOOL_FOLDERS = ("bench", "postprocess", "input-scripts", "slaking_tools", "scripts")
+
+
+def test_no_tool_imports_tests():
+    offenders = []
+    for folder in TOOL_FOLDERS:
+        for path in (REPO / folder).rglob("*.py"):
+            text = path.read_text()
+            if re.search(r"sys\.path\.(insert|append)\(.*tests", text) or \
+                    re.search(r"^\s*(import|from) (liggghts_harness|conftest|bond_scenes)\b", text, re.M):
+                offenders.append(str(path.relative_to(REPO)))
+    assert offenders == []
+
+
+@pytest.mark.parametrize("script", ["postprocess/slaking2d.py", "postprocess/render2d.py",
+                                    "postprocess/corebox3d.py", "postprocess/gallery.py",
+                                    "bench/bench_throughput.py", "bench/bench_bond_law.py",
+                                    "input-scripts/specimen/prepare_specimen.py"])
+def test_tools_run_from_any_folder(script, tmp_path):
+    """--help from a folder outside the repository: the imports resolve."""
+    proc = subprocess.run([sys.executable, str(REPO / script), "--help"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "usage" in proc.stdout
