@@ -13,7 +13,7 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 SCRIPTS = REPO / "input-scripts"
 sys.path.insert(0, str(REPO / "postprocess"))
-from slaking_tools import readers  # noqa: E402
+from slaking_tools import readers, vtk_series  # noqa: E402
 
 COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
            "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking",
@@ -61,9 +61,13 @@ def test_tiny_core_swells_against_its_end_walls(tmp_path, liggghts_bin):
     frames = {f["timestep"]: f for f in readers.read_dump(work / "dump.0.particles")}
     swollen = frames[25000]
     assert np.all(np.abs(swollen["z"]) + swollen["radius"] < 0.012 + 5e-6)
-    for kind in ("particles", "bonds"):
-        files = sorted(f for f in work.glob(f"{kind}_0_*.vtk") if "boundingBox" not in f.name)
-        assert files and "POINTS" in files[-1].read_text(errors="replace")[:400]
+    # the VTK series: the last snapshot's particles and intact bonds are the run's own
+    particles, bonds = vtk_series.read_series(work / "vtk")
+    last = max(bonds)
+    assert particles[last]["points"].shape[0] == atoms[-1]
+    intact = int(np.sum(bonds[last]["state"] == 1))
+    assert last in rows[:, 0]
+    assert intact == c["bond_count"][rows[:, 0] == last][0]
 
 
 def test_start_check_stops_at_stop_step_without_marking_the_run_finished(tmp_path, liggghts_bin):
