@@ -56,10 +56,13 @@ def step_of(path) -> int:
 
 def read_series(folder, particles="particles.pvd", bonds="bonds.pvd") -> tuple:
     """({step: particle data}, {step: bond data}) of a case's vtk folder; each data dict
-    also has its .pvd "time"."""
+    also has its .pvd "time". A series named None is left out ({})."""
     result = []
     for name in (particles, bonds):
         frames = {}
+        if name is None:
+            result.append(frames)
+            continue
         for time, path in read_pvd(Path(folder) / name):
             frame = read_polydata(path)
             frame["time"] = time

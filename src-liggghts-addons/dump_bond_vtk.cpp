@@ -26,6 +26,7 @@
 #include "bond_envelope_kernel.h"
 #include "compute.h"
 #include "compute_pair_gran_local.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "modify.h"
@@ -154,8 +155,11 @@ void DumpBondVTK::collect_bonds()
     const int state = static_cast<int>(r[col_state]);
     if (state != SlakingBond::BOND_INTACT && state != SlakingBond::BOND_BROKEN_TENSION &&
         state != SlakingBond::BOND_BROKEN_SHEAR) continue;  // a contact never bonded
+    // the compute remaps both centres into the box: a pair across a periodic boundary is
+    // drawn from atom 1 to the image of atom 2 next to it
     double n[3] = {r[col_x2] - r[col_x1], r[col_x2 + 1] - r[col_x1 + 1],
                    r[col_x2 + 2] - r[col_x1 + 2]};
+    domain->minimum_image(n);
     const double len = sqrt(n[0]*n[0] + n[1]*n[1] + n[2]*n[2]);
     double fn = 0.0, f2 = 0.0;
     for (int d = 0; d < 3; d++) f2 += r[col_f + d] * r[col_f + d];
@@ -163,9 +167,9 @@ void DumpBondVTK::collect_bonds()
       for (int d = 0; d < 3; d++) fn += r[col_f + d] * n[d] / len;
     // the force is the one on atom 1: along the line to atom 2 it pulls, i.e. tension
     const double ft = sqrt(f2 > fn*fn ? f2 - fn*fn : 0.0);
-    const double row[N_ROW] = {r[col_x1], r[col_x1 + 1], r[col_x1 + 2], r[col_x2],
-                               r[col_x2 + 1], r[col_x2 + 2], double(state), fn, ft,
-                               r[col_id1], r[col_id2]};
+    const double row[N_ROW] = {r[col_x1], r[col_x1 + 1], r[col_x1 + 2], r[col_x1] + n[0],
+                               r[col_x1 + 1] + n[1], r[col_x1 + 2] + n[2], double(state), fn,
+                               ft, r[col_id1], r[col_id2]};
     rows.insert(rows.end(), row, row + N_ROW);
   }
 }
@@ -310,7 +314,9 @@ void DumpBondVTK::write()
 
   const std::string pvtp = step_name(stem, step, after_star) + ".pvtp";
   write_ppolydata(folder + pvtp, step);
-  const double now = update->get_cur_time() * time_scale;
+  // step x dt, the cases' clock: LIGGGHTS does not restore the elapsed time from a
+  // restart file (it restarts at 0)
+  const double now = double(step) * update->dt * time_scale;
   const std::string bonds_pvd = series_name(folder, stem);
   std::string particles_pvd;
   std::string particles_stem, particles_tail;
