@@ -52,7 +52,10 @@ def plot(curves, labels, path):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__,
+    p = argparse.ArgumentParser(epilog="Input of RUN_DIR: stress_strain.*.txt (fix ave/time "
+                                "rows, columns " + " ".join(COLUMNS) + "; in.compression2d "
+                                "writes them).",
+                                description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+")
     p.add_argument("--label", action="append", help="one per run (default: folder name)")

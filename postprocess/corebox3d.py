@@ -248,7 +248,12 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="Input of RUN_DIR: dump.<tag>.particles (dump custom with "
+                                "columns id x y z radius, more allowed) and bonds.<tag>.txt "
+                                "(dump local with columns id1 id2 bond_state: c_vtk_pairs[7] "
+                                "c_vtk_pairs[8] c_vtk_pairs[13] of a compute pair/gran/local "
+                                "pos id force history); in.corebox3d writes both.")
     p.add_argument("run_dir")
     p.add_argument("--core-radius", type=float, required=True)
     p.add_argument("--core-length", type=float, required=True)

@@ -14,7 +14,8 @@ import numpy as np  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("data")
     ap.add_argument("out")
     ap.add_argument("--dt", type=float, default=5e-7, help="time step (s)")

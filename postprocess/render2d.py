@@ -3,7 +3,8 @@
     render(path, x, y, radius, values=displacement, label="displacement (mm)",
            title="t = 2.0 s", scale=1e3)
     # or from the command line, from a dump custom file with columns id x y radius [...]:
-    /usr/bin/python3 render2d.py dump.particles out.png --color disp --frame -1
+    /usr/bin/python3 render2d.py dump.particles out.png --color vx --frame -1
+    /usr/bin/python3 render2d.py dump.particles out.png --color displacement --percentile 99
 """
 from __future__ import annotations
 
@@ -67,20 +68,77 @@ def draw(ax, x, y, radius, values=None, title=None, scale=1e3, cmap="viridis", v
     return disks
 
 
+# dump columns in metres: coloured by one of them, the colour bar is in mm like the axes
+LENGTH_COLUMNS = ("x", "y", "z", "radius", "diameter", "displacement")
+DUMP_COLUMNS = "id x y radius (dump custom, any order; more columns are allowed)"
+
+
+def colour_values(frames, frame, name):
+    """The per-atom values to colour by: a dump column, or 'displacement' (|r - r0| from
+    the first frame, matched by id)."""
+    if name != "displacement":
+        if name not in frame:
+            raise SystemExit(f"--color {name}: not a column of the dump; it has "
+                             + ", ".join(k for k in frame if k not in ("timestep", "box")))
+        return np.asarray(frame[name], float)
+    first = frames[0]
+    if not np.array_equal(first["id"], frame["id"]):
+        raise SystemExit("--color displacement: the first and the chosen frame hold other atoms")
+    return np.hypot(frame["x"] - first["x"], frame["y"] - first["y"])
+
+
+def colour_range(values, vmin, vmax, percentile):
+    """vmin/vmax as given; with a percentile P (0 < P <= 100) vmax is the P-th percentile,
+    so that a few outliers (ejected disks) do not flatten the scale."""
+    if percentile is not None:
+        if not 0 < percentile <= 100:
+            raise SystemExit(f"--percentile {percentile}: allowed is 0 < P <= 100")
+        vmax = float(np.percentile(values, percentile))
+    if vmin is not None and vmax is not None and not vmin < vmax:
+        raise SystemExit(f"colour limits {vmin} .. {vmax}: allowed is vmin < vmax")
+    return vmin, vmax
+
+
 def main(argv=None):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root
     from slaking_tools.readers import read_dump
     p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=f"Input: {DUMP_COLUMNS}. Lengths are drawn in mm; "
+                                "a colour column that is a length ("
+                                + ", ".join(LENGTH_COLUMNS) + ") is shown in mm too, "
+                                "others in their own unit (--color-scale, --color-unit).")
     p.add_argument("dump")
     p.add_argument("png")
     p.add_argument("--frame", type=int, default=-1)
-    p.add_argument("--color", default=None, help="dump column to colour by")
+    p.add_argument("--color", default=None,
+                   help="dump column to colour by, or 'displacement' from the first frame")
+    p.add_argument("--vmin", type=float, help="colour bar lower limit (in the shown unit)")
+    p.add_argument("--vmax", type=float, help="colour bar upper limit (in the shown unit)")
+    p.add_argument("--percentile", type=float,
+                   help="upper limit at this percentile of the values (e.g. 99), extended")
+    p.add_argument("--color-scale", type=float,
+                   help="factor applied to the values (default 1e3 for lengths, else 1)")
+    p.add_argument("--color-unit", help="unit shown on the colour bar (default mm for lengths)")
     a = p.parse_args(argv)
-    frame = read_dump(a.dump)[a.frame]
-    render(a.png, frame["x"], frame["y"], frame["radius"],
-           values=frame[a.color] if a.color else None, label=a.color,
-           title=f"step {frame['timestep']}")
+    frames = read_dump(a.dump)
+    frame = frames[a.frame]
+    values = label = None
+    vmin = vmax = None
+    extend = "neither"
+    if a.color:
+        is_length = a.color in LENGTH_COLUMNS
+        scale = a.color_scale if a.color_scale is not None else (1e3 if is_length else 1.0)
+        unit = a.color_unit if a.color_unit is not None else ("mm" if is_length else "")
+        values = colour_values(frames, frame, a.color) * scale
+        label = f"{a.color} ({unit})" if unit else a.color
+        vmin, vmax = colour_range(values, a.vmin, a.vmax, a.percentile)
+        above, below = vmax is not None and values.max() > vmax, \
+            vmin is not None and values.min() < vmin
+        extend = {(True, True): "both", (True, False): "max",
+                  (False, True): "min"}.get((above, below), "neither")
+    render(a.png, frame["x"], frame["y"], frame["radius"], values=values, label=label,
+           vmin=vmin, vmax=vmax, extend=extend, title=f"step {frame['timestep']}")
 
 
 if __name__ == "__main__":

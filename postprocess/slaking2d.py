@@ -34,6 +34,7 @@ from slaking_tools.readers import read_dump  # noqa: E402
 COUNT_COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
                  "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking")
 PHASE_NAMES = {1: "swelling", 2: "wet_dwell", 3: "shrinking", 4: "dry_dwell"}
+DUMP_COLUMNS = ("id", "x", "y", "radius")
 
 
 def read_counts(run_dir) -> dict:
@@ -162,7 +163,11 @@ def analyse_run(run_dir, speedup, dt, zoom, results_name):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="Input of RUN_DIR: counts.*.txt (fix ave/time rows, "
+                                "columns " + " ".join(COUNT_COLUMNS) + "; in.slaking2d writes "
+                                "them) and dump.*.particles (dump custom with columns "
+                                + " ".join(DUMP_COLUMNS) + ", more allowed).")
     p.add_argument("runs", nargs="+")
     p.add_argument("--speedup", type=float, default=1.0, help="S of the run(s)")
     p.add_argument("--dt", type=float, default=5.0e-7, help="time step of the run(s), s")

@@ -3,7 +3,9 @@
 # A small bonded mudstone specimen (about 30 x 30 mm of 1 mm disks) on a frictional
 # floor goes through the paper's two wet-dry cycles, sped up S times. Builds first if
 # needed. Writes demo-output/: snapshots and bond-count plots (PNG), results.json, and
-# VTK files of every snapshot for ParaView (demo-output/vtk/*.pvd).
+# the run's own VTK files of every snapshot for ParaView (demo-output/slaking2d/vtk/:
+# particles.pvd with D/D_ini and bond events, bonds.pvd with each bond's state and forces),
+# drawn without ParaView in bonds_final.png.
 # Environment: DEMO_T_MU (bond tensile strength, N; default 10, the paper's collapsing
 # regime), DEMO_SPEEDUP (S; default 200), DEMO_RAMP (rate ramp at phase ends, paper
 # seconds; default 0.5), DEMO_SIZE (specimen width = height, m; default 0.03).
@@ -43,8 +45,8 @@ if ! grep -q "^Loop time" "$out/slaking2d.log"; then
   exit 1
 fi
 
-echo "demo: 3/3 pictures, results.json and VTK"
+echo "demo: 3/3 pictures and results.json"
 /usr/bin/python3 "$repo/postprocess/slaking2d.py" "$out/slaking2d" --speedup "$speedup" > "$out/postprocess.log"
-/usr/bin/python3 "$repo/postprocess/dump_to_vtk.py" "$out/slaking2d/dump.0.particles" --out "$out/vtk"
-echo "demo: done. Pictures: $out/slaking2d/*.png; figures: $out/slaking2d/results.json; ParaView: $out/vtk/"
+/usr/bin/python3 "$repo/postprocess/vtk_picture.py" "$out/slaking2d/vtk" "$out/slaking2d/bonds_final.png" >> "$out/postprocess.log"
+echo "demo: done. Pictures: $out/slaking2d/*.png; figures: $out/slaking2d/results.json; ParaView: $out/slaking2d/vtk/*.pvd"
 ls "$out/slaking2d"/*.png

@@ -8,10 +8,13 @@
       4 bonds broken while fix swell/shrink swells
       5 bonds broken while it shrinks
       6 bonds formed in total
-    2..6 are cumulative event counts kept per atom (property bondEvents), so
+      7 bonds broken outside both phases (before the schedule starts, in a
+        dwell, after it ends): 4 + 5 + 7 = 2 + 3
+      8... intact bonds per type pair (1,1) (1,2) .. (1,N) (2,2) .. (N,N)
+    2..7 are cumulative event counts kept per atom (property bondEvents), so
     they survive migration and restarts; intact + broken = formed, and the
     compute warns whenever that stops holding or either side falls (bonds lost
-    with atoms).
+    with atoms), and once if a run advances with no bond ever formed.
 ------------------------------------------------------------------------- */
 
 #include <mpi.h>
@@ -34,23 +37,36 @@
 
 using namespace LAMMPS_NS;
 
-static const int N_STATS = 6;
+static const int N_STATS = 7;   // the global counts; the type pairs follow
+// the bondEvents column "broken, other" (breaks outside both phases). Until the
+// bond law keeps it (N_BOND_EVENTS = 5), it is what the phases leave over.
+static const int EVENT_BROKEN_OTHER_COLUMN = 5;
+
+static int type_pair_index(int ti, int tj, int ntypes)
+{
+  if (ti > tj) { const int t = ti; ti = tj; tj = t; }
+  // pairs (1,1) (1,2) .. (1,N) (2,2) .. in order, types from 1
+  return (ti - 1) * ntypes - (ti - 1) * (ti - 2) / 2 + (tj - ti);
+}
 
 ComputeBondStats::ComputeBondStats(LAMMPS *lmp, int &iarg, int narg, char **arg) :
   Compute(lmp, iarg, narg, arg), pair(NULL), fix_events(NULL), state_offset(-1),
-  accounted_before(0.), formed_before(0.), missing_before(0.)
+  n_type_pairs(atom->ntypes * (atom->ntypes + 1) / 2),
+  accounted_before(0.), formed_before(0.), missing_before(0.), warned_unbonded(false)
 {
   if (narg != iarg)
     error->all(FLERR, "Illegal compute bond/stats command: it takes no arguments");
   vector_flag = 1;
-  size_vector = N_STATS;
+  size_vector = N_STATS + n_type_pairs;
   extvector = 0;
-  vector = new double[N_STATS];
+  vector = new double[size_vector];
+  local = new double[size_vector];
 }
 
 ComputeBondStats::~ComputeBondStats()
 {
   delete [] vector;
+  delete [] local;
 }
 
 void ComputeBondStats::init()
@@ -65,13 +81,15 @@ void ComputeBondStats::init()
       "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0, style, false));
 }
 
-long ComputeBondStats::count_intact()
+long ComputeBondStats::count_intact(double *per_type_pair)
 {
   NeighList *list = pair->list;
   NeighList *hlist = pair->listgranhistory;
   if (!list || !hlist || !hlist->firstdouble) return 0;
   const int nlocal = atom->nlocal;
   const int *tag = atom->tag;
+  const int *type = atom->type;
+  const int ntypes = atom->ntypes;
   const int dnum = pair->dnum();
   long n = 0;
   for (int ii = 0; ii < list->inum; ii++) {
@@ -82,7 +100,10 @@ long ComputeBondStats::count_intact()
       const int j = jlist[jj] & NEIGHMASK;
       // a pair straddling two ranks is listed on both: count it once
       if (j >= nlocal && tag[i] <= tag[j]) continue;
-      if (hist[dnum*jj + state_offset] == SlakingBond::BOND_INTACT) n++;
+      if (hist[dnum*jj + state_offset] == SlakingBond::BOND_INTACT) {
+        n++;
+        per_type_pair[type_pair_index(type[i], type[j], ntypes)] += 1.0;
+      }
     }
   }
   return n;
@@ -91,8 +112,8 @@ long ComputeBondStats::count_intact()
 void ComputeBondStats::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  double local[N_STATS] = {0., 0., 0., 0., 0., 0.};
-  local[0] = count_intact();
+  for (int k = 0; k < size_vector; k++) local[k] = 0.0;
+  local[0] = count_intact(local + N_STATS);
   // bondEvents is created by the pair style at its first init
   if (!fix_events)
     fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
@@ -105,10 +126,33 @@ void ComputeBondStats::compute_vector()
       local[3] += events[i][SlakingBond::EVENT_BROKEN_SWELLING];
       local[4] += events[i][SlakingBond::EVENT_BROKEN_SHRINKING];
       local[5] += events[i][SlakingBond::EVENT_FORMED];
+      if (EVENT_BROKEN_OTHER_COLUMN < SlakingBond::N_BOND_EVENTS)
+        local[6] += events[i][EVENT_BROKEN_OTHER_COLUMN];
     }
   }
-  MPI_Allreduce(local, vector, N_STATS, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local, vector, size_vector, MPI_DOUBLE, MPI_SUM, world);
+  if (EVENT_BROKEN_OTHER_COLUMN >= SlakingBond::N_BOND_EVENTS)
+    vector[6] = vector[1] + vector[2] - vector[3] - vector[4];
   report_losses();
+  report_unbonded();
+}
+
+/* ----------------------------------------------------------------------
+   bonds form only where form_bonds runs: a scene that forgot it runs the
+   bond law with every counter at 0. Say so once, as soon as a run advances
+------------------------------------------------------------------------- */
+
+void ComputeBondStats::report_unbonded()
+{
+  if (warned_unbonded || vector[5] > 0.0 || update->ntimestep <= update->firststep) return;
+  warned_unbonded = true;
+  if (comm->me != 0) return;
+  char msg[512];
+  snprintf(msg, sizeof(msg), "compute bond/stats %s: at step " BIGINT_FORMAT " no bond has "
+           "formed: cohesion bond/linear bonds only the contacts present when 'form_bonds' "
+           "runs (after the specimen is packed, before the run); without it every contact is "
+           "unbonded and every count stays 0", id, update->ntimestep);
+  error->warning(FLERR, msg);
 }
 
 /* ----------------------------------------------------------------------

@@ -29,10 +29,14 @@ class ComputeBondStats : public Compute {
   class PairGran *pair;
   class FixPropertyAtom *fix_events;
   int state_offset;
+  int n_type_pairs;        // ntypes (ntypes + 1) / 2 per-type-pair intact counts
+  double *local;           // this rank's share of the vector
   // intact + broken, formed, and their difference at the last invocation
   double accounted_before, formed_before, missing_before;
-  long count_intact();
+  bool warned_unbonded;    // the no-bond-formed warning is given once
+  long count_intact(double *per_type_pair);
   void report_losses();
+  void report_unbonded();
 };
 
 }

@@ -62,3 +62,13 @@ def test_strip_orders_by_paper_time(tmp_path):
     middle = gallery.STRIP_HEIGHT // 2
     got = [tuple(rgb[middle, (2 * k + 1) * middle]) for k in range(3)]
     assert got == [(255, 0, 0), (0, 255, 0), (0, 0, 255)]
+
+
+def test_results_index_links_exist():
+    """docs/results.md: every figure and page it links is in the repository."""
+    import re
+    text = (REPO / "docs" / "results.md").read_text()
+    links = re.findall(r"\]\((\.\./[^)]+)\)", text)
+    assert len(links) > 30
+    missing = [link for link in links if not (REPO / "docs" / link).resolve().exists()]
+    assert missing == []

@@ -127,3 +127,65 @@ def test_growth_restores_drawn_diameters_exactly_without_servo(tmp_path, liggght
     # the default run's servo shrinks them a little
     _, default = prepare(tmp_path, liggghts_bin, TINY_2D, "default")
     assert default["mean_diameter"] < result["mean_diameter"]
+
+
+def velocities(path):
+    """The Velocities section of a write_data file: (n, 6) vx vy vz wx wy wz."""
+    lines = Path(path).read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.split()[:1] == ["Velocities"])
+    rows = []
+    for line in lines[start + 1:]:
+        words = line.split()
+        if not words:
+            if rows:
+                break
+            continue
+        if words[0][0].isalpha():
+            break
+        rows.append([float(w) for w in words[1:7]])
+    return np.array(rows)
+
+
+def test_two_types_by_fraction_at_rest(tmp_path, liggghts_bin):
+    """--type-fractions 0.7 0.3: two atom types in the counts the fractions give (largest
+    remainders), the positions of the one-type specimen of the same seed, and every
+    particle at rest (the settling leaves rattlers spinning; the specimen must not)."""
+    one, _ = prepare(tmp_path, liggghts_bin, TINY_2D, "one")
+    work = tmp_path / "two"
+    subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *TINY_2D,
+                    "--type-fractions", "0.7", "0.3", "--seed", "1", "--workdir", str(work),
+                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True, timeout=300)
+    result = json.loads((work / "specimen.json").read_text())
+    data, base = readers.read_data(work / "specimen.data"), readers.read_data(one / "specimen.data")
+    n = len(data["id"])
+    assert "2 atom types" in (work / "specimen.data").read_text()
+    expected = [round(0.7 * n), n - round(0.7 * n)]
+    assert result["type_counts"] == expected == [int(np.sum(data["type"] == t)) for t in (1, 2)]
+    np.testing.assert_array_equal(data["x"], base["x"])
+    assert set(np.unique(base["type"])) == {1}
+    for path in (one / "specimen.data", work / "specimen.data"):
+        assert np.all(velocities(path) == 0.0)
+
+
+def test_type_counts_largest_remainder():
+    sys.path.insert(0, str(SPECIMEN))
+    import prepare_specimen
+    assert prepare_specimen.type_counts(10, [1 / 3, 1 / 3, 1 / 3]).tolist() == [4, 3, 3]
+    assert prepare_specimen.type_counts(7, [0.5, 0.5]).tolist() == [4, 3]
+    assert prepare_specimen.type_counts(152, [0.7, 0.3]).sum() == 152
+
+
+@pytest.mark.parametrize("fractions", [["0.5", "0.6"], ["1.2", "-0.2"]])
+def test_bad_fractions_are_refused(tmp_path, fractions):
+    proc = subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *TINY_2D,
+                           "--type-fractions", *fractions, "--workdir", str(tmp_path / "w")],
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "--type-fractions" in proc.stderr and "add up to 1" in proc.stderr
+
+
+def test_subcommand_help_lists_the_packing_options():
+    proc = subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), "rect2d",
+                           "--help"], capture_output=True, text=True, check=True)
+    for option in ("--type-fractions", "--workdir", "--width", "--d-mean", "--spread"):
+        assert option in proc.stdout

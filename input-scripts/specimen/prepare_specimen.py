@@ -4,10 +4,20 @@
   /usr/bin/python3 prepare_specimen.py rect2d --width 0.1 --height 0.2 --seed 1 --workdir run
   /usr/bin/python3 prepare_specimen.py cylinder3d --scale 0.5 --d-mean 3e-3 --workdir run
 
-Every option other than --workdir, --liggghts, --np and --var goes to loose_packing.py.
+  /usr/bin/python3 prepare_specimen.py rect2d --type-fractions 0.7 0.3 ...   # two materials
+  /usr/bin/python3 prepare_specimen.py rect2d --help   # also the packing options of rect2d
+
+Every option other than --workdir, --liggghts, --np, --var, --type-fractions and
+--type-seed goes to loose_packing.py (its options are listed by GEOMETRY --help).
 --var NAME VALUE (repeatable) overrides a parameter at the top of in.specimen2d/3d.
+--type-fractions f1 f2 ... gives the specimen len(f) atom types: type k gets round(f_k n)
+of the n particles (largest remainders; the fractions must add up to 1), drawn at random
+with --type-seed. Types are assigned to the finished packing: the compaction treats all
+particles alike, so the same seed gives the same positions for any fractions.
+The specimen is written at rest: zero velocities and spins.
 Writes into --workdir: loose.data/.vars, specimen.data, specimen.restart,
-log.liggghts and specimen.json (count, porosity, mean diameter, wall time, inputs).
+log.liggghts and specimen.json (count, porosity, mean diameter, type counts, wall time,
+inputs).
 """
 import argparse
 import json
@@ -16,6 +26,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
@@ -51,15 +63,74 @@ def read_summary(path):
             "final_pair_pressure": float(values["pressure"])}
 
 
+def type_counts(n, fractions):
+    """Particles per type: round(f_k n), the remainders given to the largest fractional
+    parts, so that they add up to n."""
+    exact = np.asarray(fractions, float) * n
+    counts = np.floor(exact).astype(int)
+    for k in np.argsort(-(exact - counts), kind="stable")[:n - counts.sum()]:
+        counts[k] += 1
+    return counts
+
+
+def assign_types(path, fractions, seed):
+    """Rewrites the data file's atom types: len(fractions) types, type_counts of them,
+    drawn at random (seeded) over the atoms. Returns the counts."""
+    lines = path.read_text().splitlines(keepends=True)
+    rows = []
+    section = None
+    for k, line in enumerate(lines):
+        words = line.split()
+        if len(words) == 3 and words[1:] == ["atom", "types"]:
+            lines[k] = f"{len(fractions)} atom types\n"
+        elif words and words[0][0].isalpha():
+            section = words[0]
+        elif section == "Atoms" and len(words) >= 7:
+            rows.append(k)
+    counts = type_counts(len(rows), fractions)
+    types = np.repeat(np.arange(1, len(fractions) + 1), counts)
+    np.random.default_rng(seed).shuffle(types)
+    for k, t in zip(rows, types):
+        words = lines[k].split()
+        words[1] = str(t)
+        lines[k] = " ".join(words) + "\n"
+    path.write_text("".join(lines))
+    return counts.tolist()
+
+
+def check_fractions(p, fractions):
+    if fractions is None:
+        return
+    if any(not f > 0 for f in fractions) or abs(sum(fractions) - 1) > 1e-9:
+        p.error(f"--type-fractions {' '.join(map(str, fractions))}: allowed are fractions > 0 "
+                "that add up to 1, one per atom type")
+
+
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__,
+    argv = sys.argv[1:] if argv is None else list(argv)
+    p = argparse.ArgumentParser(description=__doc__, add_help=False,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("geometry", choices=sorted(SCRIPT))
+    p.add_argument("-h", "--help", action="store_true", help="this help and the packing options")
     p.add_argument("--workdir", default="specimen_run")
     p.add_argument("--liggghts", default=str(REPO / "build" / "liggghts"))
     p.add_argument("--np", type=int, default=1, help="MPI processes (results depend on it)")
     p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    p.add_argument("--type-fractions", type=float, nargs="+", metavar="F",
+                   help="one fraction per atom type, adding up to 1 (default: one type)")
+    p.add_argument("--type-seed", type=int, default=1, help="seed of the type assignment")
+    if argv and argv[0] in ("-h", "--help"):
+        p.print_help()
+        return
     a, packing_args = p.parse_known_args(argv)
+    if a.help:
+        p.print_help()
+        print(f"\npacking options of {a.geometry} (loose_packing.py):")
+        sys.stdout.flush()
+        subprocess.run([sys.executable, str(HERE / "loose_packing.py"), a.geometry, "--help"],
+                       check=True)
+        return
+    check_fractions(p, a.type_fractions)
 
     work = Path(a.workdir)
     work.mkdir(parents=True, exist_ok=True)
@@ -81,7 +152,10 @@ def main(argv=None):
     done = time.time()
     if a.geometry == "rect2d":
         restore_disk_density(work / "specimen.data")
+    fractions = a.type_fractions or [1.0]
+    counts = assign_types(work / "specimen.data", fractions, a.type_seed)
     result = read_summary(work / "specimen.summary")
+    result.update({"type_fractions": fractions, "type_counts": counts, "type_seed": a.type_seed})
     result.update({"geometry": a.geometry, "packing_args": packing_args,
                    "liggghts_vars": dict(a.var), "mpi_processes": a.np,
                    "wall_time_generate_s": round(generated - start, 2),

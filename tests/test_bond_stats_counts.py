@@ -1,0 +1,65 @@
+"""compute bond/stats' added outputs: breaks outside both phases (column 7, so that
+swelling + shrinking + other = tension + shear), intact bonds per type pair (columns 8...,
+against an independent count from the pair dump), and the warning when the bond law runs
+without any bond formed (form_bonds forgotten)."""
+import numpy as np
+
+import bond_scenes as sc
+from bond_scenes import D
+from slaking_tools.paths import REPO
+from slaking_tools.readers import read_dump
+
+PULL = 0.01  # m/s: the bond breaks in tension after about 1000 steps of 1e-7 s
+
+
+def test_break_without_a_schedule_counts_as_other(run_liggghts):
+    """No fix swell/shrink: the tensile break is in neither phase, so it is 'other'."""
+    script = sc.pair_script(D, 1200, velocity=(PULL, 0, 0), thermo_every=100).replace(
+        "c_bs[6]", "c_bs[6] c_bs[7] c_bs[4] c_bs[5]")
+    b = run_liggghts(script).last_thermo()
+    assert b["bs[2]"][-1] == 1 and b["bs[1]"][-1] == 0
+    assert b["bs[7]"][-1] == 1 and b["bs[4]"][-1] == 0 and b["bs[5]"][-1] == 0
+    assert b["bs[7]"][0] == 0
+
+
+def example_script(steps):
+    """examples/bonded_mudstone_2d (two types, half of them swelling 2 % and shrinking back),
+    with the per-type-pair columns, a pair dump and the atom types at the end."""
+    text = (REPO / "examples" / "bonded_mudstone_2d" / "in.bonded_mudstone_2d").read_text()
+    text = text.replace("form_bonds\n", "compute pairs all pair/gran/local id history\n"
+                        "form_bonds\n")
+    text = text.replace("thermo_style    custom step time c_bs[1] c_bs[2] c_bs[3] c_bs[4] c_bs[5] "
+                        "c_bs[6] ke", "thermo_style    custom step c_bs[1] c_bs[2] c_bs[3] c_bs[4] "
+                        "c_bs[5] c_bs[6] c_bs[7] c_bs[8] c_bs[9] c_bs[10]")
+    end = 1000 + steps
+    dumps = (f"dump pairs all local {end} pairs.dump c_pairs[1] c_pairs[2] c_pairs[4]\n"
+             f"dump atoms all custom {end} atoms.dump id type\n")
+    return text.replace("run             9000", dumps + f"run {steps}")
+
+
+def test_per_type_pair_intact_counts_and_phase_sum(run_liggghts):
+    steps = 5000  # into the shrinking phase: bonds have broken in both
+    run = run_liggghts(example_script(steps), nprocs=2)
+    b = run.last_thermo()
+    # the type pairs add up to the intact bonds, the phases and 'other' to the breaks
+    np.testing.assert_array_equal(b["bs[8]"] + b["bs[9]"] + b["bs[10]"], b["bs[1]"])
+    np.testing.assert_array_equal(b["bs[4]"] + b["bs[5]"] + b["bs[7]"], b["bs[2]"] + b["bs[3]"])
+    assert b["bs[2]"][-1] + b["bs[3]"][-1] > 0 and b["bs[4]"][-1] > 0
+    # independently: the intact pairs of the pair dump, by the types of their atoms
+    types = {int(i): int(t) for f in read_dump(run.workdir / "atoms.dump")[-1:]
+             for i, t in zip(f["id"], f["type"])}
+    pairs = read_dump(run.workdir / "pairs.dump")[-1]
+    intact = pairs["c_pairs[4]"] == 1
+    kinds = [tuple(sorted((types[int(i)], types[int(j)])))
+             for i, j in zip(pairs["c_pairs[1]"][intact], pairs["c_pairs[2]"][intact])]
+    counts = [kinds.count(k) for k in ((1, 1), (1, 2), (2, 2))]
+    assert counts == [b["bs[8]"][-1], b["bs[9]"][-1], b["bs[10]"][-1]]
+    assert min(counts) > 100  # all three kinds are there
+
+
+def test_forgotten_form_bonds_is_reported_once(run_liggghts):
+    run = run_liggghts(sc.pair_script(D, 50, bond=False, thermo_every=10))
+    assert run.output.count("no bond has formed") == 1
+    assert "'form_bonds'" in run.output
+    bonded = run_liggghts(sc.pair_script(D, 50, thermo_every=10), subdir="bonded")
+    assert "no bond has formed" not in bonded.output
