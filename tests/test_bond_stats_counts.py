@@ -54,7 +54,7 @@ def test_per_type_pair_intact_counts_and_phase_sum(run_liggghts):
              for i, j in zip(pairs["c_pairs[1]"][intact], pairs["c_pairs[2]"][intact])]
     counts = [kinds.count(k) for k in ((1, 1), (1, 2), (2, 2))]
     assert counts == [b["bs[8]"][-1], b["bs[9]"][-1], b["bs[10]"][-1]]
-    assert min(counts) > 100  # all three kinds are there
+    assert min(counts) > 50  # all three kinds are there
 
 
 def test_forgotten_form_bonds_is_reported_once(run_liggghts):

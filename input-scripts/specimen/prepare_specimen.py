@@ -54,6 +54,21 @@ def restore_disk_density(path, density=2600.0):
     path.write_text("".join(lines))
 
 
+def at_rest(path):
+    """Zeroes the Velocities section (vx vy vz wx wy wz) of a write_data file: the settling
+    leaves rattlers moving and spinning (up to 170 rad/s), which would load the first bonds
+    of a case. (LIGGGHTS' set command has no omega keyword, so it is done here.)"""
+    lines = path.read_text().splitlines(keepends=True)
+    section = None
+    for k, line in enumerate(lines):
+        words = line.split()
+        if words and words[0][0].isalpha():
+            section = words[0]
+        elif section == "Velocities" and len(words) >= 7:
+            lines[k] = " ".join([words[0]] + ["0"] * 6 + words[7:]) + "\n"
+    path.write_text("".join(lines))
+
+
 def read_summary(path):
     """'specimen2d atoms N porosity P mean_diameter D pressure Q' -> dict."""
     words = path.read_text().split()
@@ -152,6 +167,7 @@ def main(argv=None):
     done = time.time()
     if a.geometry == "rect2d":
         restore_disk_density(work / "specimen.data")
+    at_rest(work / "specimen.data")
     fractions = a.type_fractions or [1.0]
     counts = assign_types(work / "specimen.data", fractions, a.type_seed)
     result = read_summary(work / "specimen.summary")
