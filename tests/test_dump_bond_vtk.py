@@ -167,3 +167,15 @@ def test_history_is_required(run_liggghts):
         "dump bv all bond/vtk 10 b_*.pvtp pairs\nrun 10")
     run = run_liggghts(script, check=False)
     assert run.returncode != 0 and "history" in run.error_message()
+
+
+def test_writing_the_vtk_changes_nothing(run_liggghts):
+    """compute pair/gran/local evaluates the pairs again at each snapshot, without history
+    update: the run with the VTK dumps is bitwise the run without them."""
+    with_vtk = run_liggghts(specimen_script(every=500), subdir="with").last_thermo()
+    plain = specimen_script(every=500)
+    plain = "\n".join(line for line in plain.splitlines() if not line.startswith("dump "))
+    without = run_liggghts(plain, subdir="without").last_thermo()
+    assert with_vtk["bs[2]"][-1] + with_vtk["bs[3]"][-1] > 0
+    for column in ("bs[1]", "bs[2]", "bs[3]", "bs[4]", "bs[5]", "KinEng"):
+        np.testing.assert_array_equal(with_vtk[column], without[column])
