@@ -38,9 +38,11 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
 sys.path.insert(0, str(REPO / "bench"))
-from bench_throughput import LOOP, floor_level, specimen  # noqa: E402
-import liggghts_harness as harness  # noqa: E402  (bench_throughput put tests/ on the path)
+from slaking_tools import harness  # noqa: E402
+from slaking_tools.logs import last_loop_time  # noqa: E402
+from bench_throughput import floor_level, specimen  # noqa: E402
 
 D = {"2d": 1e-3, "3d": 2e-3}
 KN = {"2d": 1e8, "3d": 1e7}
@@ -125,13 +127,13 @@ def contestants(dim, data, steps, before):
 
 def run_liggghts(c, workdir, nprocs):
     run = harness.run(c["text"], workdir, nprocs=nprocs, binary=c.get("binary") or harness.OUR_BINARY)
-    seconds, procs, steps, atoms = LOOP.findall(run.output)[-1]
+    loop = last_loop_time(run.output)
     if c.get("bonds"):
         last = run.last_thermo()
         intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
         if not intact == formed > 0:
             raise SystemExit(f"{workdir}: {intact} bonds intact of {formed} formed: not all intact")
-    return float(seconds), int(steps), int(atoms)
+    return loop.seconds, loop.steps, loop.atoms
 
 
 YADE_SCRIPT = """

@@ -23,12 +23,15 @@ two spheres, in the initial state, is within one mean diameter of the core's sur
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from liggghts_io import read_dump
-from results import write_results
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: slaking_tools
+import gallery  # noqa: E402
+from results import write_results  # noqa: E402
+from slaking_tools.readers import read_dump  # noqa: E402
 
 INTACT = 1
 
@@ -238,12 +241,19 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         plot_states(initial, final, displacement, core_radius, core_length, mid[on_surface],
                     crack, run_dir / "corebox_states.png")
         plot_profile(edges, mean_all, mean_surface, run_dir / "corebox_profile.png")
+        for name in ("corebox_states.png", "corebox_profile.png"):
+            gallery.shrink(run_dir / name)
     return results
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="Input of RUN_DIR: dump.<tag>.particles (dump custom with "
+                                "columns id x y z radius, more allowed) and bonds.<tag>.txt "
+                                "(dump local with columns id1 id2 bond_state: c_vtk_pairs[7] "
+                                "c_vtk_pairs[8] c_vtk_pairs[13] of a compute pair/gran/local "
+                                "pos id force history); in.corebox3d writes both.")
     p.add_argument("run_dir")
     p.add_argument("--core-radius", type=float, required=True)
     p.add_argument("--core-length", type=float, required=True)

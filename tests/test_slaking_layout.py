@@ -1,6 +1,6 @@
-"""postprocess/slaking_layout.py reads the codes from the C++ header, so Python holds no copy:
+"""slaking_tools/layout.py reads the codes from the C++ header, so Python holds no copy:
 the values it reads must be the ones the styles write."""
-from slaking_layout import LAYOUT, history_names
+from slaking_tools.layout import LAYOUT, history_names
 
 
 def test_python_reads_the_header_values():

@@ -16,7 +16,7 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 SPECIMEN = REPO / "input-scripts" / "specimen"
 sys.path.insert(0, str(REPO / "postprocess"))
-import liggghts_io  # noqa: E402
+from slaking_tools import readers  # noqa: E402
 
 TINY_2D = ["rect2d", "--width", "0.012", "--height", "0.012"]
 TINY_3D = ["cylinder3d", "--diameter", "0.012", "--length", "0.024", "--d-mean", "2e-3"]
@@ -46,12 +46,12 @@ def assert_no_overlap(x, r, tol=0.0):
 
 def test_loose_2d_is_overlap_free_inside_box_and_fills_target(tmp_path):
     out = loose(tmp_path, TINY_2D + ["--solid-fraction", "0.84", "--initial-fraction", "0.4"])
-    data = liggghts_io.read_data(out.with_suffix(".data"))
+    data = readers.read_data(out.with_suffix(".data"))
     x, r = data["x"][:, :2], 0.5 * data["diameter"]
     assert_no_overlap(x, r)
     assert (x - r[:, None] >= 0).all() and (x + r[:, None] <= 0.012).all()
     assert (data["x"][:, 2] == 0).all()
-    growth = liggghts_io.read_vars(out.with_suffix(".vars"))["growth_factor"]
+    growth = readers.read_vars(out.with_suffix(".vars"))["growth_factor"]
     assert growth == pytest.approx(math.sqrt(0.84 / 0.4), rel=1e-12)
     final = data["diameter"] * growth
     assert final.min() >= 0.8e-3 and final.max() <= 1.2e-3
@@ -62,7 +62,7 @@ def test_loose_2d_is_overlap_free_inside_box_and_fills_target(tmp_path):
 
 def test_loose_3d_is_overlap_free_inside_cylinder(tmp_path):
     out = loose(tmp_path, TINY_3D)
-    data = liggghts_io.read_data(out.with_suffix(".data"))
+    data = readers.read_data(out.with_suffix(".data"))
     x, r = data["x"], 0.5 * data["diameter"]
     assert_no_overlap(x, r)
     assert (np.hypot(x[:, 0], x[:, 1]) + r <= 0.006 + 1e-15).all()
@@ -90,7 +90,7 @@ def test_specimen_2d_dense_reproducible(tmp_path, liggghts_bin):
     assert result["mean_diameter"] == pytest.approx(1e-3, rel=0.03)
     # the count follows from the box: 0.84 of 144 mm2 in disks of mean area 0.796 mm2
     assert 145 <= result["particles"] <= 160
-    data = liggghts_io.read_data(work / "specimen.data")
+    data = readers.read_data(work / "specimen.data")
     assert len(data["id"]) == result["particles"]
     x, r = data["x"][:, :2], 0.5 * data["diameter"]
     assert result["porosity"] == pytest.approx(1 - np.sum(math.pi * r ** 2) / 0.012 ** 2,
@@ -108,7 +108,7 @@ def test_specimen_3d_dense_inside_mould(tmp_path, liggghts_bin):
     work, result = prepare(tmp_path, liggghts_bin, TINY_3D, "core")
     # 6 spheres across: strong wall effect, far looser than the full-size core
     assert 0.35 < result["porosity"] < 0.55
-    data = liggghts_io.read_data(work / "specimen.data")
+    data = readers.read_data(work / "specimen.data")
     x, r = data["x"], 0.5 * data["diameter"]
     assert (np.hypot(x[:, 0], x[:, 1]) + r < 0.006 + 1e-6).all()
     assert (np.abs(x[:, 2]) + r < 0.012 + 1e-6).all()
@@ -120,10 +120,72 @@ def test_growth_restores_drawn_diameters_exactly_without_servo(tmp_path, liggght
     # reach the script): the diameters are then the drawn ones, to round-off
     work, result = prepare(tmp_path, liggghts_bin, TINY_2D, "noservo",
                            overrides=[("p_target", "1e30"), ("settle_steps", "10")])
-    loose_data = liggghts_io.read_data(work / "loose.data")
-    growth = liggghts_io.read_vars(work / "loose.vars")["growth_factor"]
-    final = liggghts_io.read_data(work / "specimen.data")
+    loose_data = readers.read_data(work / "loose.data")
+    growth = readers.read_vars(work / "loose.vars")["growth_factor"]
+    final = readers.read_data(work / "specimen.data")
     assert final["diameter"] == pytest.approx(loose_data["diameter"] * growth, rel=1e-10)
     # the default run's servo shrinks them a little
     _, default = prepare(tmp_path, liggghts_bin, TINY_2D, "default")
     assert default["mean_diameter"] < result["mean_diameter"]
+
+
+def velocities(path):
+    """The Velocities section of a write_data file: (n, 6) vx vy vz wx wy wz."""
+    lines = Path(path).read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.split()[:1] == ["Velocities"])
+    rows = []
+    for line in lines[start + 1:]:
+        words = line.split()
+        if not words:
+            if rows:
+                break
+            continue
+        if words[0][0].isalpha():
+            break
+        rows.append([float(w) for w in words[1:7]])
+    return np.array(rows)
+
+
+def test_two_types_by_fraction_at_rest(tmp_path, liggghts_bin):
+    """--type-fractions 0.7 0.3: two atom types in the counts the fractions give (largest
+    remainders), the positions of the one-type specimen of the same seed, and every
+    particle at rest (the settling leaves rattlers spinning; the specimen must not)."""
+    one, _ = prepare(tmp_path, liggghts_bin, TINY_2D, "one")
+    work = tmp_path / "two"
+    subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *TINY_2D,
+                    "--type-fractions", "0.7", "0.3", "--seed", "1", "--workdir", str(work),
+                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True, timeout=300)
+    result = json.loads((work / "specimen.json").read_text())
+    data, base = readers.read_data(work / "specimen.data"), readers.read_data(one / "specimen.data")
+    n = len(data["id"])
+    assert "2 atom types" in (work / "specimen.data").read_text()
+    expected = [round(0.7 * n), n - round(0.7 * n)]
+    assert result["type_counts"] == expected == [int(np.sum(data["type"] == t)) for t in (1, 2)]
+    np.testing.assert_array_equal(data["x"], base["x"])
+    assert set(np.unique(base["type"])) == {1}
+    for path in (one / "specimen.data", work / "specimen.data"):
+        assert np.all(velocities(path) == 0.0)
+
+
+def test_type_counts_largest_remainder():
+    sys.path.insert(0, str(SPECIMEN))
+    import prepare_specimen
+    assert prepare_specimen.type_counts(10, [1 / 3, 1 / 3, 1 / 3]).tolist() == [4, 3, 3]
+    assert prepare_specimen.type_counts(7, [0.5, 0.5]).tolist() == [4, 3]
+    assert prepare_specimen.type_counts(152, [0.7, 0.3]).sum() == 152
+
+
+@pytest.mark.parametrize("fractions", [["0.5", "0.6"], ["1.2", "-0.2"]])
+def test_bad_fractions_are_refused(tmp_path, fractions):
+    proc = subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), *TINY_2D,
+                           "--type-fractions", *fractions, "--workdir", str(tmp_path / "w")],
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "--type-fractions" in proc.stderr and "add up to 1" in proc.stderr
+
+
+def test_subcommand_help_lists_the_packing_options():
+    proc = subprocess.run([sys.executable, str(SPECIMEN / "prepare_specimen.py"), "rect2d",
+                           "--help"], capture_output=True, text=True, check=True)
+    for option in ("--type-fractions", "--workdir", "--width", "--d-mean", "--spread"):
+        assert option in proc.stdout

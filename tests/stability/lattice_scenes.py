@@ -5,7 +5,7 @@ nearest-neighbour pair overlaps by `overlap` (diagonal pairs are apart): 3*n^2*(
 each storing 0.5*kn*overlap^2 once form_bonds has bonded them with their pre-load (the
 documented choice of cohesion bond/linear). SI units, D = 1 mm, density 2600 kg/m^3.
 compute pairs (pair/gran/local id delta history): 1-2 ids, 3 periodic flag, then the
-contact history from column 4 (postprocess/slaking_layout.py names it), then the overlap.
+contact history from column 4 (slaking_tools/layout.py names it), then the overlap.
 """
 from __future__ import annotations
 
@@ -15,9 +15,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "postprocess"))
-from liggghts_io import read_dump_tables  # noqa: E402
-from slaking_layout import history_column, history_names  # noqa: E402
+from slaking_tools.readers import read_dump_tables  # noqa: E402
+from slaking_tools.layout import history_column, history_names  # noqa: E402
 
 # the bond columns the lattice dump writes, in this order (elastic_energy reads them)
 DUMP_SLOTS = ("bond_state", "bond_ref_overlap", "shearx", "sheary", "shearz",
