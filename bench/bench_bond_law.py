@@ -4,9 +4,7 @@ One dense periodic packing (simple cubic, overlap 1e-7 m) under small random vel
 run with: (A) stock hooke/stiffness tangential history; (B) ours, every bond intact;
 (C) ours, every bond broken; (D) ours, no bond formed; (E) stock cohesion sjkr +
 rolling_friction epsd2; (F) bond/linear with rolling off, no bond formed; (G) bond/linear
-with rolling off, every bond intact; (H) = B with stock tangential history instead of
-tangential bond/history (the same physics; the law as it was before bond/history). Ours use
-tangential bond/history unless said otherwise. All on our binary (same compiler and
+with rolling off, every bond intact. Ours use tangential bond/history. All on our binary (same compiler and
 flags), serial, runs alternating A B C ... A B C ..., reporting the median ratio of loop
 times to A.
 
@@ -50,7 +48,6 @@ fix crf all property/global coefficientRollingFriction peratomtypepair 1 0.2
         "E": "tangential history cohesion sjkr rolling_friction epsd2",
         "F": "tangential bond/history cohesion bond/linear rolling_friction off",
         "G": "tangential bond/history cohesion bond/linear rolling_friction off",
-        "H": "tangential history cohesion bond/linear rolling_friction bond/width",
     }
     t = 1.0 if config == "C" else 1e4
     text = f"""units si
@@ -94,7 +91,7 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--json", default="", help="also write the raw loop times here")
-    ap.add_argument("--configs", default="ABCDEFGH", help="contestants to run (A is the reference)")
+    ap.add_argument("--configs", default="ABCDEFG", help="contestants to run (A is the reference)")
     ap.add_argument("--script", default="", help="print this contestant's input script and exit")
     args = ap.parse_args()
     if args.script:
@@ -106,12 +103,11 @@ def main():
         for rep in range(args.reps):
             for c in configs:
                 run = harness.run(script(c, args.n, args.steps), Path(tmp) / f"{c}{rep}")
-                if c in "BCDFGH":
+                if c in "BCDFG":
                     last = run.last_thermo()
                     intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
                     expect = {"B": intact == formed > 0, "C": intact == 0 < formed,
-                              "D": formed == 0, "F": formed == 0, "G": intact == formed > 0,
-                              "H": intact == formed > 0}[c]
+                              "D": formed == 0, "F": formed == 0, "G": intact == formed > 0}[c]
                     if not expect:
                         raise SystemExit(f"config {c}: {intact} intact of {formed} formed")
                 times[c].append(last_loop_time(run.output).seconds_per_step)
@@ -121,8 +117,7 @@ def main():
              "D": "bond/linear + bond/width, no bonds formed",
              "E": "stock cohesion sjkr + rolling_friction epsd2",
              "F": "bond/linear, rolling off, no bonds formed",
-             "G": "bond/linear, rolling off, all bonds intact",
-             "H": "B with tangential history (the law before bond/history)"}
+             "G": "bond/linear, rolling off, all bonds intact"}
     print(f"{args.n}^3 = {args.n**3} spheres, {args.steps} steps, {args.reps} alternating reps")
     print(f"{'config':50s} {'median s/step':>14s} {'ratio to A: median (min..max)':>30s}")
     for c in configs:

@@ -88,9 +88,6 @@ fix p_ced all property/global cohesionEnergyDensity peratomtypepair 1 1e3
 MODELS = {
     "stock": "tangential history cohesion off rolling_friction off",
     "bond": "tangential bond/history cohesion bond/linear rolling_friction off",
-    # the bond law on stock tangential history: the same physics, as it was before
-    # tangential bond/history (the stock model runs in full for every bond)
-    "bond_on_stock_history": "tangential history cohesion bond/linear rolling_friction off",
     "rolling": "tangential history cohesion off rolling_friction bond/width",
     "paper": "tangential bond/history cohesion bond/linear rolling_friction bond/width",
     "sjkr": "tangential history cohesion sjkr rolling_friction off",
@@ -243,12 +240,12 @@ def print_table(summary, reference):
 
 
 def laws(dim, data, steps, before_binary=None):
-    """before_binary: a binary built before tangential bond/history; adds its stock law and
-    its bond law (on stock tangential history, all bonds intact) as contestants."""
+    """before_binary: a binary built before a change of the bond code; adds its stock law
+    and its bond law (all bonds intact) as contestants."""
     s = lambda **kw: scene(dim, data, steps, **kw)  # noqa: E731
     before = {} if not before_binary else {
         "stock_before": {"text": s(), "binary": before_binary},
-        "bond_intact_before": {"text": s(model="bond_on_stock_history", bonds="intact"),
+        "bond_intact_before": {"text": s(model="bond", bonds="intact"),
                                "binary": before_binary, "expect_bonds": "intact"},
     }
     return {
@@ -257,8 +254,6 @@ def laws(dim, data, steps, before_binary=None):
         "bond_intact": {"text": s(model="bond", bonds="intact"), "expect_bonds": "intact"},
         "bond_broken": {"text": s(model="bond", bonds="broken"), "expect_bonds": "broken"},
         "bond_none": {"text": s(model="bond")},
-        "bond_intact_on_stock_history": {"text": s(model="bond_on_stock_history", bonds="intact"),
-                                         "expect_bonds": "intact"},
         "rolling_bond_width": {"text": s(model="rolling")},
         "paper_law_intact": {"text": s(model="paper", bonds="intact"), "expect_bonds": "intact"},
         "paper_law_broken": {"text": s(model="paper", bonds="broken"), "expect_bonds": "broken"},
@@ -285,8 +280,6 @@ def effects(dim, data, steps):
         "+swell fix idle": {"text": s(size_change="idle")},
         "+bond model, no bonds": {"text": s(model="bond")},
         "+bonds intact": {"text": s(**intact), "expect_bonds": "intact"},
-        "+bonds intact on stock tangential history": {
-            "text": s(model="bond_on_stock_history", bonds="intact"), "expect_bonds": "intact"},
         "+bonds, bond/stats every 1000": {"text": s(**intact, thermo_every=rarely),
                                           "expect_bonds": "intact"},
         "+bonds, per-bond dump every 1000": {"text": s(**intact, extra=pair_local),
