@@ -10,11 +10,14 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <set>
+#include <string>
 #include <vector>
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
 #include "fix_property_global.h"
+#include "group.h"
 #include "modify.h"
 #include "properties.h"
 #include "update.h"
@@ -55,10 +58,16 @@ FixCheckTimestepLinear::FixCheckTimestepLinear(LAMMPS *lmp, int narg, char **arg
 {
   nevery = 100;
   const double huge = std::numeric_limits<double>::max();
+  std::set<std::string> given;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg) {
       char msg[128];
       snprintf(msg, sizeof(msg), "keyword '%s' needs a value", arg[iarg]);
+      error->fix_error(FLERR, this, msg);
+    }
+    if (!given.insert(arg[iarg]).second) {
+      char msg[128];
+      snprintf(msg, sizeof(msg), "keyword '%s' is given twice: give it once", arg[iarg]);
       error->fix_error(FLERR, this, msg);
     }
     if (strcmp(arg[iarg], "every") == 0) {
@@ -126,6 +135,13 @@ void FixCheckTimestepLinear::setup(int)
 {
   warned = false;
   check();
+  // an empty group checks nothing: say so rather than report 0 0 0
+  if (group->count(igroup) == 0) {
+    char msg[256];
+    snprintf(msg, sizeof(msg), "group '%s' has no particles at the start of the run: "
+             "nothing to check", group->names[igroup]);
+    error->fix_error(FLERR, this, msg);
+  }
 }
 
 /* ---------------------------------------------------------------------- */

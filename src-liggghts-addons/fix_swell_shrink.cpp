@@ -17,7 +17,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <set>
 #include <string>
+#include <sys/stat.h>
 
 #include "atom.h"
 #include "comm.h"
@@ -46,7 +48,9 @@ enum GlobalOutput {
   N_OUTPUTS = 6
 };
 
-const int RESTART_VERSION = 1;
+// 2: the state also holds the schedule's defining numbers (schedule_key_)
+const int RESTART_VERSION = 2;
+const int RESTART_HEAD = 6;   // version, time, step, dt, rebuilds, key length
 
 }  // namespace
 
@@ -68,7 +72,8 @@ FixSwellShrink::FixSwellShrink(LAMMPS *lmp, int narg, char **arg) :
   nmax_build_(0),
   forced_rebuilds_run_(0),
   forced_rebuilds_total_(0),
-  group_count_(-1)
+  group_count_(-1),
+  schedule_anew_(false)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix swell/shrink needs per-particle radius and mass: "
@@ -122,6 +127,7 @@ void FixSwellShrink::parse_args(int narg, char **arg)
   bool have_ramp = false, have_dwell = false;
   const char *table_file = NULL;
   double cycles_value = 1.;
+  std::set<std::string> given;
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const char *key = arg[iarg];
@@ -129,16 +135,26 @@ void FixSwellShrink::parse_args(int narg, char **arg)
       !strcmp(key, "alpha_sw") || !strcmp(key, "T_sw") || !strcmp(key, "alpha_sh") ||
       !strcmp(key, "T_sh") || !strcmp(key, "cycles") || !strcmp(key, "start") ||
       !strcmp(key, "dwell_wet") || !strcmp(key, "dwell_dry") || !strcmp(key, "ramp") ||
-      !strcmp(key, "table") || !strcmp(key, "mass") || !strcmp(key, "density");
+      !strcmp(key, "table") || !strcmp(key, "mass") || !strcmp(key, "density") ||
+      !strcmp(key, "restart_schedule");
     if (!known) {
       const std::string msg = std::string("Fix swell/shrink: unknown keyword '") + key +
         "': allowed are alpha_sw, T_sw, alpha_sh, T_sh, cycles, start, dwell_wet, "
-        "dwell_dry, ramp, table, mass, density";
+        "dwell_dry, ramp, table, mass, density, restart_schedule";
       error->all(FLERR, msg.c_str());
     }
     if (iarg + 1 >= narg) {
       const std::string msg = std::string("Fix swell/shrink: keyword ") + key +
                               " needs a value";
+      error->all(FLERR, msg.c_str());
+    }
+    // the last of two would win silently; mass and density are one choice
+    const bool mass_choice = !strcmp(key, "mass") || !strcmp(key, "density");
+    if (!given.insert(mass_choice ? "mass" : key).second) {
+      const std::string msg = mass_choice ?
+        std::string("Fix swell/shrink: ") + key + " " + arg[iarg+1] + " conflicts with an "
+          "earlier 'mass' or 'density' keyword: give one of 'mass constant' or 'density constant'" :
+        std::string("Fix swell/shrink: keyword ") + key + " is given twice: give it once";
       error->all(FLERR, msg.c_str());
     }
     const char *val = arg[iarg+1];
@@ -167,8 +183,21 @@ void FixSwellShrink::parse_args(int narg, char **arg)
       }
       keep_density_ = !strcmp(key, "density");
     }
+    else if (!strcmp(key, "restart_schedule")) {
+      if (strcmp(val, "same") && strcmp(val, "new")) {
+        const std::string msg = std::string("Fix swell/shrink: restart_schedule ") + val +
+          ": allowed are 'same' (default: continue the restarted schedule) or 'new'";
+        error->all(FLERR, msg.c_str());
+      }
+      schedule_anew_ = !strcmp(val, "new");
+    }
   }
   p.cycles = static_cast<int>(cycles_value);
+  schedule_key_.clear();
+  schedule_key_names_.clear();
+  add_schedule_key("mass/density constant", keep_density_ ? 1. : 0.);
+  add_schedule_key("cycles", p.cycles);
+  add_schedule_key("start", p.start_time);
 
   if (table_file) {
     if (have_alpha_sw || have_T_sw || have_alpha_sh || have_T_sh || have_ramp || have_dwell)
@@ -178,11 +207,18 @@ void FixSwellShrink::parse_args(int narg, char **arg)
     std::string msg = SwellShrink::validate_common(p.cycles, p.start_time);
     if (!msg.empty()) error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
     std::vector<double> time, strain;
-    read_table(table_file, time, strain);
-    msg = SwellShrink::validate_table(time, strain, p.cycles);
+    std::vector<int> lines;
+    std::vector<std::string> texts;
+    read_table(table_file, time, strain, lines, texts);
+    msg = SwellShrink::validate_table(time, strain, p.cycles, &lines, &texts);
     if (!msg.empty())
       error->all(FLERR, (std::string("Fix swell/shrink: table ") + table_file + ": " + msg).c_str());
     schedule_ = SwellShrink::SwellSchedule::table(time, strain, p.cycles, p.start_time);
+    growth_keyword_ = std::string("table ") + table_file;
+    for (size_t i = 0; i < time.size(); i++) {
+      add_schedule_key("table time", time[i]);
+      add_schedule_key("table strain", strain[i]);
+    }
     return;
   }
 
@@ -197,6 +233,20 @@ void FixSwellShrink::parse_args(int narg, char **arg)
   const std::string msg = SwellShrink::validate_params(p);
   if (!msg.empty()) error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
   schedule_ = SwellShrink::SwellSchedule::linear(p);
+  growth_keyword_ = "alpha_sw = " + SwellShrink::format_value(p.alpha_sw);
+  add_schedule_key("alpha_sw", p.alpha_sw);
+  add_schedule_key("T_sw", p.T_sw);
+  add_schedule_key("alpha_sh", p.alpha_sh);
+  add_schedule_key("T_sh", p.T_sh);
+  add_schedule_key("dwell_wet", p.dwell_wet);
+  add_schedule_key("dwell_dry", p.dwell_dry);
+  add_schedule_key("ramp", p.ramp_time);
+}
+
+void FixSwellShrink::add_schedule_key(const char *name, double value)
+{
+  schedule_key_names_.push_back(name);
+  schedule_key_.push_back(value);
 }
 
 /* ----------------------------------------------------------------------
@@ -205,27 +255,34 @@ void FixSwellShrink::parse_args(int narg, char **arg)
 ------------------------------------------------------------------------- */
 
 void FixSwellShrink::read_table(const char *filename, std::vector<double> &time,
-                                std::vector<double> &strain)
+                                std::vector<double> &strain, std::vector<int> &lines,
+                                std::vector<std::string> &texts)
 {
+  enum { CANNOT_OPEN = -1, IS_DIRECTORY = -2, READ_FAILED = -3 };
   std::string text;
-  int length = -1;
+  int length = CANNOT_OPEN;
   if (comm->me == 0) {
+    struct stat st;
     FILE *fp = fopen(filename, "r");
-    if (fp) {
+    if (fp && fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) length = IS_DIRECTORY;
+    else if (fp) {
       char buf[4096];
       size_t n;
       while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, n);
-      fclose(fp);
-      length = static_cast<int>(text.size());
+      length = ferror(fp) ? READ_FAILED : static_cast<int>(text.size());
     }
+    if (fp) fclose(fp);
   }
   MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  if (length < 0)
-    error->all(FLERR, (std::string("Fix swell/shrink: cannot open table file '") +
-                       filename + "'").c_str());
+  if (length < 0) {
+    const char *why = length == IS_DIRECTORY ? "' is a directory, not a file" :
+                      length == READ_FAILED ? "' cannot be read" : "' cannot be opened";
+    error->all(FLERR, (std::string("Fix swell/shrink: table file '") + filename +
+                       why).c_str());
+  }
   text.resize(length);
   if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
-  const std::string msg = SwellShrink::parse_strain_table(text, time, strain);
+  const std::string msg = SwellShrink::parse_strain_table(text, time, strain, &lines, &texts);
   if (!msg.empty())
     error->all(FLERR, (std::string("Fix swell/shrink: table ") + filename + ": " + msg).c_str());
 }
@@ -261,7 +318,8 @@ void FixSwellShrink::post_create()
   fixarg[8] = "0.";    // 0 marks a particle without a captured D_ini
   fix_dini_ = modify->add_fix_property_atom(9, const_cast<char**>(fixarg), style);
 
-  if (!recent_restart) capture_initial_diameters(false);
+  // restart_schedule new: the schedule starts over from the current diameters
+  if (!recent_restart || schedule_anew_) capture_initial_diameters(false);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -322,6 +380,7 @@ void FixSwellShrink::init()
                       "(atom_style sphere or granular)");
 
   check_group_overlap();
+  check_largest_particle_fits();
 
   // LIGGGHTS' own check (every step, radius-aware since rad_mass_vary_flag
   // is set) already covers growth plus motion when it runs every step and
@@ -331,6 +390,34 @@ void FixSwellShrink::init()
   if (neighbor->build_once && comm->me == 0)
     error->warning(FLERR, "Fix swell/shrink: neigh_modify once yes ignores the rebuilds "
                           "growth needs; contacts can be missed");
+}
+
+/* The largest diameter the rest of the schedule reaches must fit the box:
+   else the neighbour cutoff outgrows the box and the bins (LIGGGHTS' own
+   error then names neither this fix nor the schedule). */
+void FixSwellShrink::check_largest_particle_fits()
+{
+  const double t = schedule_time(update->ntimestep);
+  const double fmax = schedule_.max_relative_diameter_after(t);
+  const double *dini = fix_dini_->vector_atom;
+  double dini_max = 0.;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && dini[i] > 0.) dini_max = std::max(dini_max, dini[i]);
+  double dini_max_all = 0.;
+  MPI_Allreduce(&dini_max, &dini_max_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double dmax = fmax * dini_max_all;
+  double box = domain->xprd;
+  box = std::min(box, domain->yprd);
+  if (domain->dimension == 3) box = std::min(box, domain->zprd);
+  if (dini_max_all > 0. && !(dmax <= box)) {
+    char msg[512];
+    snprintf(msg, sizeof(msg), "Fix swell/shrink %s: %s grows the largest particle "
+             "(D_ini = %g) to D = %g (D/D_ini = %g), larger than the box (its shortest "
+             "side is %g): neither the box nor the neighbour bins can hold it. Allowed is "
+             "a schedule whose largest D stays within the box", id, growth_keyword_.c_str(),
+             dini_max_all, dmax, fmax, box);
+    error->all(FLERR, msg);
+  }
 }
 
 /* Two swell/shrink fixes on one particle would fight over its radius. */
@@ -577,24 +664,61 @@ double FixSwellShrink::max_rad(int type)
 
 void FixSwellShrink::write_restart(FILE *fp)
 {
-  double list[5];
+  std::vector<double> list(RESTART_HEAD);
   list[0] = RESTART_VERSION;
   list[1] = schedule_time(update->ntimestep);
   list[2] = static_cast<double>(update->ntimestep);
   list[3] = clock_dt_;
   list[4] = static_cast<double>(forced_rebuilds_total_);
+  list[5] = static_cast<double>(schedule_key_.size());
+  list.insert(list.end(), schedule_key_.begin(), schedule_key_.end());
   if (comm->me == 0) {
-    int size = sizeof(list);
+    int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 5, fp);
+    fwrite(&list[0], sizeof(double), list.size(), fp);
   }
 }
+
+/* ----------------------------------------------------------------------
+   the restarted clock continues only the schedule it was written with:
+   another schedule would make D/D_ini jump at the first step
+------------------------------------------------------------------------- */
 
 void FixSwellShrink::restart(char *buf)
 {
   const double *list = reinterpret_cast<double*>(buf);
-  if (static_cast<int>(list[0]) != RESTART_VERSION)
+  const int version = static_cast<int>(list[0]);
+  if (version != 1 && version != RESTART_VERSION)
     error->all(FLERR, "Fix swell/shrink: restart file holds an unknown version of its state");
+  if (!(std::isfinite(list[1]) && list[1] >= 0. && list[2] >= 0. && list[3] > 0. &&
+        std::isfinite(list[3]) && list[4] >= 0.))
+    error->all(FLERR, "Fix swell/shrink: its state in the restart file is damaged "
+                      "(clock time, step or time step out of range)");
+  if (schedule_anew_) return;
+  if (version == 1) {
+    if (comm->me == 0)
+      error->warning(FLERR, "Fix swell/shrink: the restart file predates stored schedules; "
+                            "the schedule given now is not checked against the restarted one");
+  } else {
+    if (!(list[5] >= 0. && list[5] < 1e7 && list[5] == std::floor(list[5])))
+      error->all(FLERR, "Fix swell/shrink: its state in the restart file is damaged "
+                        "(schedule length out of range)");
+    const size_t nkey = static_cast<size_t>(list[5]);
+    const double *key = list + RESTART_HEAD;
+    std::string differs;
+    if (nkey != schedule_key_.size())
+      differs = "a linear schedule against a table, or tables of different lengths";
+    for (size_t k = 0; differs.empty() && k < nkey; k++)
+      if (key[k] != schedule_key_[k])
+        differs = schedule_key_names_[k] + " " + SwellShrink::format_value(key[k]) +
+                  " in the restart file, " + SwellShrink::format_value(schedule_key_[k]) + " now";
+    if (!differs.empty()) {
+      const std::string msg = std::string("Fix swell/shrink ") + id + ": its schedule differs "
+        "from the restarted one (" + differs + "). Give the same schedule to continue it, "
+        "or 'restart_schedule new' to start the new schedule from the current diameters";
+      error->all(FLERR, msg.c_str());
+    }
+  }
   clock_time_ = list[1];
   clock_step_ = static_cast<bigint>(list[2]);
   clock_dt_ = list[3];

@@ -50,7 +50,10 @@ class FixSwellShrink : public Fix {
   void parse_args(int narg, char **arg);
   double number_arg(const char *keyword, const char *value);
   void read_table(const char *filename, std::vector<double> &time,
-                  std::vector<double> &strain);
+                  std::vector<double> &strain, std::vector<int> &lines,
+                  std::vector<std::string> &texts);
+  void add_schedule_key(const char *name, double value);
+  void check_largest_particle_fits();
   double schedule_time(bigint step) const;
   void rebase_clock(bigint step);
   void apply_diameters(double relative_diameter);
@@ -85,6 +88,14 @@ class FixSwellShrink : public Fix {
   bigint forced_rebuilds_run_;
   bigint forced_rebuilds_total_;
   bigint group_count_;   // particles of the group at the last check, -1 before the first
+
+  // The numbers that define the schedule, stored in restart files: a fix
+  // redefined after read_restart must give the same ones to continue it,
+  // unless 'restart_schedule new' starts a new schedule (schedule_anew_).
+  std::vector<double> schedule_key_;
+  std::vector<std::string> schedule_key_names_;
+  bool schedule_anew_;
+  std::string growth_keyword_;   // what sets the growth, for messages
 };
 
 }

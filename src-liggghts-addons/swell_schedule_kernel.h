@@ -317,8 +317,20 @@ inline std::string validate_params(const SwellScheduleParams &p)
   return "";
 }
 
+/* Where a table row came from: "table line L 'text'" when the file's line
+   numbers and texts are given (see parse_strain_table), else "table row i". */
+inline std::string table_row_name(size_t i, const std::vector<int> *lines,
+                                  const std::vector<std::string> *texts)
+{
+  if (lines && texts && i < lines->size() && i < texts->size())
+    return "table line " + format_value((*lines)[i]) + " '" + (*texts)[i] + "'";
+  return "table row " + format_value(i + 1);
+}
+
 inline std::string validate_table(const std::vector<double> &time,
-                                  const std::vector<double> &strain, int cycles)
+                                  const std::vector<double> &strain, int cycles,
+                                  const std::vector<int> *lines = 0,
+                                  const std::vector<std::string> *texts = 0)
 {
   if (time.size() != strain.size())
     return "table has " + format_value(time.size()) + " times but " +
@@ -327,15 +339,17 @@ inline std::string validate_table(const std::vector<double> &time,
     return "table has " + format_value(time.size()) +
            " rows: allowed is at least 2 rows (time strain)";
   if (time[0] != 0.)
-    return "table's first time = " + format_value(time[0]) + ": allowed is 0 (the cycle start)";
+    return table_row_name(0, lines, texts) + ": table's first time = " + format_value(time[0]) +
+           ": allowed is 0 (the cycle start)";
   if (strain[0] != 0.)
-    return "table's first strain = " + format_value(strain[0]) +
-           ": allowed is 0 (D = D_ini at the cycle start)";
+    return table_row_name(0, lines, texts) + ": table's first strain = " +
+           format_value(strain[0]) + ": allowed is 0 (D = D_ini at the cycle start)";
   for (size_t i = 0; i < time.size(); i++) {
     if (!std::isfinite(time[i]) || !std::isfinite(strain[i]))
-      return "table row " + format_value(i + 1) + " is not finite";
+      return table_row_name(i, lines, texts) + " (time " + format_value(time[i]) +
+             ", strain " + format_value(strain[i]) + ") is not finite: allowed are finite numbers";
     if (i > 0 && !(time[i] > time[i-1]))
-      return "table row " + format_value(i + 1) + " has time " + format_value(time[i]) +
+      return table_row_name(i, lines, texts) + " has time " + format_value(time[i]) +
              " after " + format_value(time[i-1]) + ": allowed are strictly increasing times";
   }
   std::vector<double> t(time), e(strain);
@@ -348,12 +362,17 @@ inline std::string validate_table(const std::vector<double> &time,
 }
 
 /* Parses a table file's text: one "time strain" pair per line; '#' starts a
-   comment; blank lines are skipped. Returns "" or a message naming the line. */
+   comment; blank lines are skipped. Returns "" or a message naming the line.
+   lines and texts, when given, receive each data row's file line and text. */
 inline std::string parse_strain_table(const std::string &text, std::vector<double> &time,
-                                      std::vector<double> &strain)
+                                      std::vector<double> &strain,
+                                      std::vector<int> *lines = 0,
+                                      std::vector<std::string> *texts = 0)
 {
   time.clear();
   strain.clear();
+  if (lines) lines->clear();
+  if (texts) texts->clear();
   std::istringstream in(text);
   std::string line;
   int lineno = 0;
@@ -375,6 +394,8 @@ inline std::string parse_strain_table(const std::string &text, std::vector<doubl
              "' is not two numbers (time strain)";
     time.push_back(t);
     strain.push_back(e);
+    if (lines) lines->push_back(lineno);
+    if (texts) texts->push_back(w1 + " " + w2);
   }
   if (time.empty()) return "table has no data rows: allowed is at least 2 rows (time strain)";
   return "";

@@ -1,0 +1,172 @@
+"""A damaged or truncated restart file is an error naming the file and the section: never a
+hang, a signal or a run that starts (patch 0010-read-restart-checks-what-it-reads).
+
+One restart file of a small bonded, swelling scene is written once (it holds every section
+read_restart reads: header, groups, pair gran settings, fix states, per-atom fix data and
+atoms). Copies cut short at several offsets, including every one of the last 16 bytes, and
+copies with bytes overwritten in the middle are read again, serially and on 2 ranks. Every
+run goes through `timeout -s KILL`: a hung read_restart ignored SIGTERM.
+"""
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import liggghts_harness as harness
+
+PROPS = "\n".join(
+    f"fix {name} all property/global {name} peratomtypepair 1 {value}"
+    for name, value in (("kn", 1e8), ("kt", 2.5e7), ("gamman", 0.0), ("gammat", 0.0),
+                        ("coefficientFriction", 0.5), ("bondTensileStrength", 100.0),
+                        ("bondShearStrength", 50.0), ("rollingWidthRatio", 0.1)))
+PAIR = ("pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear "
+        "rolling_friction bond/width\npair_coeff * *")
+SWELL = "fix sw all swell/shrink alpha_sw -0.1 T_sw 1e-5 alpha_sh 0.1 T_sh 1e-5"
+COMMON = "units si\natom_style sphere\natom_modify map array\nnewton off\ncommunicate single vel yes\n"
+
+WRITE = COMMON + f"""boundary f f f
+region box block -0.004 0.004 -0.004 0.004 -0.004 0.004 units box
+create_box 1 box
+lattice sc 0.000999
+region blob block -0.0015 0.0015 -0.0015 0.0015 -0.0015 0.0015 units box
+create_atoms 1 region blob
+set atom * diameter 0.001 density 2600.0
+group half id <= 10
+neighbor 2e-4 bin
+neigh_modify delay 0
+{PROPS}
+{PAIR}
+timestep 1e-8
+fix integr all nve/sphere
+form_bonds
+{SWELL}
+run 200
+write_restart good.restart
+"""
+
+READ = COMMON + f"""read_restart {{file}}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{PROPS}
+{PAIR}
+timestep 1e-8
+fix integr all nve/sphere
+{SWELL}
+compute bs all bond/stats
+thermo_style custom step atoms c_bs[1] f_sw[3]
+thermo 10
+run 20
+"""
+
+TIMEOUT = 60
+
+
+def run_read(workdir: Path, restart: Path, nprocs: int):
+    """read_restart of `restart` under timeout -s KILL; (exit code, output)."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.read").write_text(READ.format(file=restart.name))
+    if restart.parent != workdir:
+        shutil.copy(restart, workdir / restart.name)
+    cmd = [str(harness.OUR_BINARY), "-echo", "screen", "-in", "in.read"]
+    if nprocs > 1:
+        cmd = [shutil.which("mpirun") or "mpirun", "-np", str(nprocs)] + cmd
+    cmd = ["timeout", "-s", "KILL", str(TIMEOUT)] + cmd
+    proc = subprocess.run(cmd, cwd=workdir, env=harness.mpi_environment(), text=True,
+                          errors="replace", stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          stdin=subprocess.DEVNULL)
+    return proc.returncode, proc.stdout
+
+
+@pytest.fixture(scope="module")
+def good_restart(tmp_path_factory, liggghts_bin):
+    folder = tmp_path_factory.mktemp("restart")
+    harness.run(WRITE, folder, binary=liggghts_bin)
+    path = folder / "good.restart"
+    assert path.stat().st_size > 1000
+    return path
+
+
+def assert_clean_error(code, output, name):
+    assert code != -9 and code != 137, "killed by the timeout: read_restart hangs\n" + output[-2000:]
+    assert code > 0, f"exit {code}:\n" + output[-2000:]
+    for word in ("Segmentation", "signal", "bad_alloc", "terminate called", "Aborted"):
+        assert word not in output.replace("MPI_ABORT", ""), output[-2000:]
+    errors = [line for line in output.splitlines() if "ERROR" in line]
+    assert errors, output[-2000:]
+    assert name in errors[0] and "section" in errors[0], errors[0]
+    assert "Step" not in output.split(errors[0])[0].split("Reading restart file")[-1], \
+        "a run started before the error"
+
+
+def test_good_restart_reads_and_runs(tmp_path, good_restart):
+    """The negative control: the intact file reads and runs, every bond intact."""
+    code, output = run_read(tmp_path, good_restart, 1)
+    assert code == 0, output[-3000:]
+    block = harness.parse_thermo(output)[-1]
+    assert block["atoms"][-1] == 27
+    assert block["bs[1]"][-1] == 54   # the 3x3x3 lattice's neighbour pairs
+    assert "ERROR" not in output and "WARNING" not in output
+
+
+def truncations(size):
+    """Cuts that leave 0 bytes, mid-header, mid-sections, and each of the last 16 bytes."""
+    cuts = {0, 3, 17, 100, size // 5, size // 3, size // 2, 2 * size // 3, size - 100}
+    cuts.update(size - k for k in range(1, 17))
+    return sorted(c for c in cuts if 0 <= c < size)
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_truncated_restart_is_an_error_naming_file_and_section(tmp_path, good_restart, nprocs):
+    data = good_restart.read_bytes()
+    for cut in truncations(len(data)):
+        folder = tmp_path / f"cut{cut}"
+        folder.mkdir()
+        damaged = folder / "cut.restart"
+        damaged.write_bytes(data[:cut])
+        code, output = run_read(folder, damaged, nprocs)
+        assert_clean_error(code, output, "cut.restart")
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_restart_with_trailing_bytes_is_an_error(tmp_path, good_restart, nprocs):
+    damaged = tmp_path / "long.restart"
+    damaged.write_bytes(good_restart.read_bytes() + b"\0" * 8)
+    code, output = run_read(tmp_path, damaged, nprocs)
+    assert_clean_error(code, output, "long.restart")
+
+
+def flipped(data, offset, length, byte):
+    return data[:offset] + bytes([byte]) * length + data[offset + length:]
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_overwritten_restart_never_hangs_or_crashes(tmp_path, good_restart, nprocs):
+    """64 bytes overwritten (0xff and 0x7f patterns) at offsets through the file: every
+    damage that touches a count, a length or a string is an error naming the file; no
+    signal and no hang for any. Damage that only changes stored values of atoms (positions,
+    velocities) cannot be told from valid data without a checksum, which the format lacks:
+    such a run may start, and the test asserts only that it ends cleanly."""
+    data = good_restart.read_bytes()
+    size = len(data)
+    errors = 0
+    cases = 0
+    for fraction in (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9):
+        for byte in (0xFF, 0x7F):
+            offset = int(fraction * size)
+            folder = tmp_path / f"flip{offset}_{byte}"
+            folder.mkdir()
+            damaged = folder / "flip.restart"
+            damaged.write_bytes(flipped(data, offset, 64, byte))
+            code, output = run_read(folder, damaged, nprocs)
+            cases += 1
+            assert code not in (-9, 137), f"hang at offset {offset}\n" + output[-2000:]
+            assert code >= 0, f"signal {code} at offset {offset}\n" + output[-2000:]
+            for word in ("Segmentation", "bad_alloc", "terminate called"):
+                assert word not in output, output[-2000:]
+            if code != 0:
+                line = next(l for l in output.splitlines() if "ERROR" in l)
+                assert "flip.restart" in line or "Fix" in line or "restart" in line, line
+                errors += 1
+    # 0xff-filled doubles are NaN, 0x7f-filled ones 1.4e306: both are caught in atom data too
+    assert errors == cases, f"only {errors} of {cases} damaged files were refused"
