@@ -150,8 +150,9 @@ void FixSwellShrink::parse_args(int narg, char **arg)
     }
     // the last of two would win silently; mass and density are one choice
     const bool mass_choice = !strcmp(key, "mass") || !strcmp(key, "density");
-    if (!given.insert(mass_choice ? "mass" : key).second) {
-      const std::string msg = mass_choice ?
+    const bool repeated = !given.insert(key).second;
+    if (repeated || (mass_choice && given.count("mass") && given.count("density"))) {
+      const std::string msg = (mass_choice && !repeated) ?
         std::string("Fix swell/shrink: ") + key + " " + arg[iarg+1] + " conflicts with an "
           "earlier 'mass' or 'density' keyword: give one of 'mass constant' or 'density constant'" :
         std::string("Fix swell/shrink: keyword ") + key + " is given twice: give it once";

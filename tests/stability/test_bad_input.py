@@ -50,6 +50,11 @@ run 10
 TABLE_OK = "0 0\n1e-5 -0.1\n2e-5 0\n"
 
 
+# 8 words of 20 letters: its 11th argument lies beyond the end of the pair_style line
+# that follows, where upstream's parser read it as the value of a keyword given last
+LONG_LINE = "variable w index " + " ".join(20 * c for c in "abcdefgh")
+
+
 def swell(args):
     return (SWELL, "fix sw all swell/shrink " + args)
 
@@ -111,13 +116,40 @@ CASES = [
                                   "density variable")], {}, ["density", "variable"]),
     ("swell keyword without value", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 "
                                            "cycles")], {}, ["cycles"]),
+    ("swell alpha_sw twice", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 alpha_sw -0.2")],
+     {}, ["alpha_sw", "twice"]),
+    ("swell cycles twice", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 cycles 2 cycles 3")],
+     {}, ["cycles", "twice"]),
+    ("swell mass and density constant", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 "
+                                               "mass constant density constant")], {},
+     ["density constant", "conflicts", "mass"]),
+    ("swell mass constant twice", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 "
+                                         "mass constant mass constant")], {}, ["mass", "twice"]),
+    ("swell restart_schedule text", [swell("alpha_sw -0.1 T_sw 1 alpha_sh 0.1 T_sh 1 "
+                                           "restart_schedule maybe")], {},
+     ["restart_schedule", "maybe", "same", "new"]),
+    ("swell grows past the box", [swell("alpha_sw -1e300 T_sw 1 alpha_sh 0.1 T_sh 1")], {},
+     ["swell/shrink sw", "alpha_sw = -1e+300", "D_ini = 0.001", "box", "0.02"]),
+    ("swell grows past the box over cycles", [swell("alpha_sw -9.9 T_sw 1e-9 alpha_sh 0.1 "
+                                                    "T_sh 1e-9 cycles 3")], {},
+     ["swell/shrink sw", "alpha_sw = -9.9", "D = 0.0305", "0.02"]),
+    ("swell table grows past the box", [swell("table curve.txt")],
+     {"curve.txt": "0 0\n1e-9 -30\n2e-9 0\n"}, ["swell/shrink sw", "table curve.txt", "0.031", "box"]),
     ("swell table absent", [swell("table no_such_curve.txt")], {}, ["no_such_curve.txt"]),
+    ("swell table is a directory", [swell("table .")], {}, ["table file '.'", "directory"]),
     ("swell table unsorted", [swell("table curve.txt")],
      {"curve.txt": "0 0\n2e-5 -0.1\n1e-5 -0.05\n"}, ["curve.txt"]),
     ("swell table malformed", [swell("table curve.txt")], {"curve.txt": "0 0\n1e-5 abc\n"},
      ["curve.txt", "abc"]),
-    ("swell table first row", [swell("table curve.txt")], {"curve.txt": "1e-6 0\n1e-5 -0.1\n"},
-     ["curve.txt"]),
+    # value and order errors name the file line (comments and blank lines count) and quote it
+    ("swell table row not finite", [swell("table curve.txt")],
+     {"curve.txt": "# t strain\n0 0\n\n1e-5 inf\n2e-5 0\n"},
+     ["curve.txt", "line 4 '1e-5 inf'", "not finite"]),
+    ("swell table times not increasing", [swell("table curve.txt")],
+     {"curve.txt": "# t strain\n0 0\n2e-5 -0.1\n# back\n1e-5 -0.05\n"},
+     ["curve.txt", "line 5 '1e-5 -0.05'", "increasing"]),
+    ("swell table first row", [swell("table curve.txt")], {"curve.txt": "# t strain\n1e-6 0\n1e-5 -0.1\n"},
+     ["curve.txt", "line 2 '1e-6 0'", "first time"]),
     ("swell table one row", [swell("table curve.txt")], {"curve.txt": "0 0\n"}, ["curve.txt"]),
     ("swell table with alpha_sw", [swell("table curve.txt alpha_sw -0.1")],
      {"curve.txt": TABLE_OK}, ["table", "alpha_sw"]),
@@ -146,6 +178,28 @@ CASES = [
     ("bond both envelopes", [(PAIR, PAIR + " envelope_cutoff on envelope_slip on")], {},
      ["envelope_cutoff", "envelope_slip"]),
     ("bond unknown setting", [(PAIR, PAIR + " bond_strength 3")], {}, ["bond_strength"]),
+    # the settings parser (patch 0009): a keyword last on the line, or given twice
+    ("bond gap tolerance without value", [(PAIR, PAIR + " bond_gap_tolerance")], {},
+     ["bond_gap_tolerance", "nothing follows"]),
+    ("bond envelope_cutoff without value", [(PAIR, PAIR + " envelope_cutoff")], {},
+     ["envelope_cutoff", "nothing follows"]),
+    ("bond envelope_slip without value", [(PAIR, PAIR + " envelope_slip")], {},
+     ["envelope_slip", "nothing follows"]),
+    # the argument buffer still holds the longer line before: its words must not be taken
+    ("bond gap tolerance without value after a long line",
+     [add_before_pair(LONG_LINE + " 0.0005"),
+      (PAIR, PAIR + " bond_gap_tolerance")], {}, ["bond_gap_tolerance", "nothing follows"]),
+    ("bond envelope_slip without value after a long line",
+     [add_before_pair(LONG_LINE + " on"),
+      (PAIR, PAIR + " envelope_slip")], {}, ["envelope_slip", "nothing follows"]),
+    ("bond gap tolerance twice", [(PAIR, PAIR + " bond_gap_tolerance 1e-6 bond_gap_tolerance 2e-6")],
+     {}, ["bond_gap_tolerance", "twice"]),
+    ("bond envelope_slip twice", [(PAIR, PAIR + " envelope_slip on envelope_slip off")], {},
+     ["envelope_slip", "twice"]),
+    ("stock absolute_damping without value", [(PAIR, PAIR + " absolute_damping")], {},
+     ["absolute_damping", "nothing follows"]),
+    ("stock tangential_damping twice", [(PAIR, PAIR + " tangential_damping on tangential_damping off")],
+     {}, ["tangential_damping", "twice"]),
     ("bond with Hertz springs", [add_before_pair(
         "fix Y all property/global youngsModulus peratomtype 1e9\n"
         "fix P all property/global poissonsRatio peratomtype 0.3\n"
@@ -191,6 +245,9 @@ CASES = [
     ("dtcheck every fraction", [(DTCHECK, "fix dtcheck all check/timestep/linear every 2.5")],
      {}, ["every", "2.5"]),
     ("dtcheck unknown keyword", [(DTCHECK, DTCHECK + " safety 0.1")], {}, ["safety"]),
+    ("dtcheck keyword twice", [(DTCHECK, DTCHECK + " every 20")], {}, ["every", "twice"]),
+    ("dtcheck empty group", [(DTCHECK, "group none id 99\n" + DTCHECK.replace(" all ", " none "))],
+     {}, ["check/timestep/linear", "'none'", "no particles"]),
     ("dtcheck without kn", HERTZ_UNBONDED + [drop(prop("kn", "")[0])], {},
      ["check/timestep/linear", "kn"]),
     # ---- atom style and dimension

@@ -18,11 +18,11 @@ import liggghts_harness as harness
 PROPS = "\n".join(
     f"fix {name} all property/global {name} peratomtypepair 1 {value}"
     for name, value in (("kn", 1e8), ("kt", 2.5e7), ("gamman", 0.0), ("gammat", 0.0),
-                        ("coefficientFriction", 0.5), ("bondTensileStrength", 100.0),
-                        ("bondShearStrength", 50.0), ("rollingWidthRatio", 0.1)))
+                        ("coefficientFriction", 0.5), ("bondTensileStrength", 1e4),
+                        ("bondShearStrength", 1e4), ("rollingWidthRatio", 0.1)))
 PAIR = ("pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear "
         "rolling_friction bond/width\npair_coeff * *")
-SWELL = "fix sw all swell/shrink alpha_sw -0.1 T_sw 1e-5 alpha_sh 0.1 T_sh 1e-5"
+SWELL = "fix sw all swell/shrink alpha_sw -0.1 T_sw 1e-3 alpha_sh 0.1 T_sh 1e-3"
 COMMON = "units si\natom_style sphere\natom_modify map array\nnewton off\ncommunicate single vel yes\n"
 
 WRITE = COMMON + f"""boundary f f f
@@ -104,22 +104,26 @@ def test_good_restart_reads_and_runs(tmp_path, good_restart):
     code, output = run_read(tmp_path, good_restart, 1)
     assert code == 0, output[-3000:]
     block = harness.parse_thermo(output)[-1]
-    assert block["atoms"][-1] == 27
+    assert block["Atoms"][-1] == 27
     assert block["bs[1]"][-1] == 54   # the 3x3x3 lattice's neighbour pairs
     assert "ERROR" not in output and "WARNING" not in output
 
 
-def truncations(size):
-    """Cuts that leave 0 bytes, mid-header, mid-sections, and each of the last 16 bytes."""
+def truncations(size, nprocs):
+    """Cuts that leave 0 bytes, mid-header, mid-sections, and each of the last 16 bytes
+    (the checksum trailer; 16 removes exactly it). On 2 ranks a subset: the reads are the
+    same rank 0 code, what 2 ranks add is that the other rank must not wait forever."""
+    if nprocs > 1:
+        return [17, size // 2, size - 17, size - 16, size - 1]
     cuts = {0, 3, 17, 100, size // 5, size // 3, size // 2, 2 * size // 3, size - 100}
-    cuts.update(size - k for k in range(1, 17))
+    cuts.update(size - k for k in range(1, 18))
     return sorted(c for c in cuts if 0 <= c < size)
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_truncated_restart_is_an_error_naming_file_and_section(tmp_path, good_restart, nprocs):
     data = good_restart.read_bytes()
-    for cut in truncations(len(data)):
+    for cut in truncations(len(data), nprocs):
         folder = tmp_path / f"cut{cut}"
         folder.mkdir()
         damaged = folder / "cut.restart"
@@ -142,16 +146,15 @@ def flipped(data, offset, length, byte):
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_overwritten_restart_never_hangs_or_crashes(tmp_path, good_restart, nprocs):
-    """64 bytes overwritten (0xff and 0x7f patterns) at offsets through the file: every
-    damage that touches a count, a length or a string is an error naming the file; no
-    signal and no hang for any. Damage that only changes stored values of atoms (positions,
-    velocities) cannot be told from valid data without a checksum, which the format lacks:
-    such a run may start, and the test asserts only that it ends cleanly."""
+    """64 bytes overwritten (0xff and 0x7f patterns) at offsets through the file: each is
+    an error naming the file (the checksum trailer catches what the structure checks do
+    not, e.g. a contact history value), with no signal and no hang."""
     data = good_restart.read_bytes()
     size = len(data)
     errors = 0
     cases = 0
-    for fraction in (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9):
+    fractions = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9) if nprocs == 1 else (0.1, 0.6)
+    for fraction in fractions:
         for byte in (0xFF, 0x7F):
             offset = int(fraction * size)
             folder = tmp_path / f"flip{offset}_{byte}"
@@ -166,7 +169,38 @@ def test_overwritten_restart_never_hangs_or_crashes(tmp_path, good_restart, npro
                 assert word not in output, output[-2000:]
             if code != 0:
                 line = next(l for l in output.splitlines() if "ERROR" in l)
-                assert "flip.restart" in line or "Fix" in line or "restart" in line, line
+                assert "flip.restart" in line and "damaged" in line, line
                 errors += 1
-    # 0xff-filled doubles are NaN, 0x7f-filled ones 1.4e306: both are caught in atom data too
     assert errors == cases, f"only {errors} of {cases} damaged files were refused"
+
+
+def without_checksum(data):
+    """The file as a writer without the checksum writes it: no version mark, no trailer."""
+    mark = b" (restart checksum FNV-1a)"
+    at = data.index(mark)
+    # the version string is stored as its length (int, NUL included) and its bytes
+    start = data.rindex(b"Version", 0, at)
+    length = int.from_bytes(data[start - 4:start], "little")
+    new_length = (length - len(mark)).to_bytes(4, "little")
+    body = data[:start - 4] + new_length + data[start:at] + data[at + len(mark):]
+    return body[:-16]
+
+
+def test_file_without_checksum_reads_with_a_warning_and_cut_is_still_an_error(tmp_path,
+                                                                              good_restart):
+    """A file of a writer without the trailer (stock LIGGGHTS) still reads, with a warning
+    that damage to its values cannot be detected; cutting it is still an error."""
+    legacy = without_checksum(good_restart.read_bytes())
+    folder = tmp_path / "legacy"
+    folder.mkdir()
+    (folder / "legacy.restart").write_bytes(legacy)
+    code, output = run_read(folder, folder / "legacy.restart", 1)
+    assert code == 0, output[-2000:]
+    assert "no checksum" in output
+    assert harness.parse_thermo(output)[-1]["bs[1]"][-1] == 54
+    for cut in (1, 8, 16, 17):
+        folder = tmp_path / f"legacy_cut{cut}"
+        folder.mkdir()
+        (folder / "cut.restart").write_bytes(legacy[:-cut])
+        code, output = run_read(folder, folder / "cut.restart", 1)
+        assert_clean_error(code, output, "cut.restart")
