@@ -171,7 +171,10 @@ def test_bad_input_is_an_error_naming_keyword_value_and_range(run_liggghts, stoc
     # the include prints the message, then an undefined variable stops LIGGGHTS
     # (the echoed command text also contains it, so look for the printed line)
     printed = [line for line in run.output.splitlines() if line.startswith("ERROR: ")]
-    assert printed and "ERROR" in run.output.splitlines()[-1] + run.error_message()
+    # two ERROR lines: the calibration's message, then LIGGGHTS' own stop; nothing ran
+    assert len(printed) == 2, run.output[-2000:]
+    assert "contact_stock_sjkr.in" not in printed[1] and "variable" in printed[1], printed[1]
+    assert "Setting up run" not in run.output
     message = printed[0]
     assert "contact_stock_sjkr.in" in message and f"{name} = {value}" in message, message
     assert allowed in message

@@ -97,6 +97,7 @@ def energy_script(gamman, steps=ENERGY_STEPS, every=1000):
 # both halves (no drift): Verlet's O((omega*dt)^2) shadow-energy oscillation, omega*dt up to
 # 0.25 for a particle held by 6 bonds at dt = 0.05 dt_crit of a pair
 ENERGY_TOLERANCE = 2e-3
+DRIFT_TOLERANCE = 2e-5   # measured 1.2e-6
 
 
 def test_undamped_bonded_cluster_conserves_energy(run_liggghts):
@@ -113,6 +114,10 @@ def test_undamped_bonded_cluster_conserves_energy(run_liggghts):
     assert steps[-1] == ENERGY_STEPS
     e0 = energy[0]
     assert np.max(np.abs(energy / e0 - 1)) < ENERGY_TOLERANCE
+    # no drift: the mean energy of the second half equals the first half's to well within
+    # the fluctuation (DRIFT_TOLERANCE; a secular gain or loss shows as a shifted mean)
+    first, second = np.array_split(energy / e0, 2)
+    assert abs(second.mean() - first.mean()) < DRIFT_TOLERANCE
     # energy really moves between motion and springs (the test is not trivial)
     assert elastic.max() > 0.2 * e0 and kinetic.min() < 0.8 * e0
     assert b["erot"].max() > 0  # rotations and shear/rolling springs take part

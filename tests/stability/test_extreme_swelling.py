@@ -37,6 +37,10 @@ def script(neigh="delay 0 every 1 check yes", steps=STEPS, swell_steps=STEPS, ou
         f"fix w{a}{i} all wall/gran model hooke/stiffness tangential history primitive type 1 "
         f"{a}plane {pos}" for a in "xyz" for i, pos in enumerate((0, L)))
     T_sw = swell_steps * DT
+    # bonded: the particles touch from 50 % of the swelling on (D = 1.25 mm, the spacing);
+    # at 60 % (D = 1.3 mm) every neighbour pair overlaps and is bonded
+    runs = (f"run {int(0.6 * steps)}\nform_bonds\nrun {steps - int(0.6 * steps)}" if bonded
+            else f"run {steps}")
     law = "tangential bond/history cohesion bond/linear" if bonded else "tangential history"
     bond_props = ("fix tmu all property/global bondTensileStrength peratomtypepair 1 1.0\n"
                   "fix cmu all property/global bondShearStrength peratomtypepair 1 1.0\n"
@@ -63,7 +67,6 @@ set group all diameter {D0} density {RHO}
 {walls}
 timestep {DT}
 fix integr all nve/sphere
-{"form_bonds" if bonded else ""}
 fix sw all swell/shrink alpha_sw {ALPHA_SW} T_sw {T_sw!r} alpha_sh 0.5 T_sh {T_sw!r}
 fix dtcheck all check/timestep/linear every 50
 compute pairs all pair/gran/local id delta
@@ -79,13 +82,14 @@ variable w5 atom c_rad-z
 variable w6 atom c_rad-({L}-z)
 compute wov all reduce max v_w1 v_w2 v_w3 v_w4 v_w5 v_w6
 variable scale equal f_sw[3]
-thermo_style custom step atoms ke c_vmax c_overlap c_wov[1] c_wov[2] c_wov[3] c_wov[4] c_wov[5] c_wov[6] v_scale
+{"compute bs all bond/stats" if bonded else ""}
+thermo_style custom step atoms ke c_vmax c_overlap c_wov[1] c_wov[2] c_wov[3] c_wov[4] c_wov[5] c_wov[6] v_scale {"c_bs[1] c_bs[2] c_bs[3] c_bs[6]" if bonded else ""}
 thermo_modify format float %.15g norm no lost error
 thermo 20
 dump d all custom {out} dump.atoms id radius x y z
 dump_modify d format "%d %.17g %.17g %.17g %.17g"
 dump c all local {out} dump.contacts c_pairs[1] c_pairs[2]
-run {steps}
+{runs}
 """
 
 
@@ -118,8 +122,14 @@ def test_aggressive_swelling_in_a_rigid_box_stays_bounded(run_liggghts):
 def test_aggressive_swelling_with_sparse_list_checks_and_bonds(run_liggghts):
     """Lists checked only every 25 steps (the fix forces the rebuilds growth needs) and the
     contacts bonded at the start: the same bounds, and no contact missed."""
-    check_swelling_run(run_liggghts(script(neigh="delay 0 every 25 check yes", bonded=True)),
-                       STEPS)
+    run = run_liggghts(script(neigh="delay 0 every 25 check yes", bonded=True))
+    b = check_swelling_run(run, STEPS)
+    # all 144 neighbour pairs of the 4x4x4 lattice bond (none across a gap), and every bond
+    # is accounted for on every line while the swelling goes on
+    assert "form_bonds: 144 bonds formed (0 of them across a gap)" in run.output
+    assert np.all(b["bs[6]"] == 144)
+    assert np.all(b["bs[1]"] + b["bs[2]"] + b["bs[3]"] == b["bs[6]"])
+    assert b["bs[1]"][0] == 144
 
 
 @pytest.mark.long
