@@ -31,7 +31,7 @@ def test_cascade_breakage_releases_at_most_the_stored_energy(run_liggghts):
     # everything breaks, early
     assert b["bs[1]"][-1] == 0
     assert b["bs[2]"][-1] + b["bs[3]"][-1] == ls.bond_count(n)
-    assert b["Step"][np.nonzero(b["bs[1]"] == 0)[0][0]] <= 200
+    assert b["Step"][np.nonzero(b["bs[1]"] == 0)[0][0]] <= 40   # measured 30
     energy = b["KinEng"] + b["erot"]
     assert energy.max() <= stored * (1 + 1e-9)
     assert b["vmax"].max() <= math.sqrt(2 * stored / ls.MASS)
