@@ -276,10 +276,10 @@ void FixSwellShrink::read_table(const char *filename, std::vector<double> &time,
   }
   MPI_Bcast(&length, 1, MPI_INT, 0, world);
   if (length < 0) {
-    const char *why = length == IS_DIRECTORY ? "' is a directory, not a file" :
-                      length == READ_FAILED ? "' cannot be read" : "' cannot be opened";
-    error->all(FLERR, (std::string("Fix swell/shrink: table file '") + filename +
-                       why).c_str());
+    const std::string name = std::string("table file '") + filename + "'";
+    const std::string msg = length == IS_DIRECTORY ? name + " is a directory, not a file" :
+                            length == READ_FAILED ? "cannot read " + name : "cannot open " + name;
+    error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
   }
   text.resize(length);
   if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
