@@ -260,3 +260,21 @@ TEST(SwellSchedule, RejectsMalformedTables)
   EXPECT_EQ(validate_table({0.0, 1.0}, {0.0, 0.4}, 2), "");
   EXPECT_NE(validate_table({0.0, 1.0}, {0.0, 0.4}, 3).find("D/D_ini"), std::string::npos);
 }
+
+TEST(SwellSchedule, TableErrorsNameTheFileLineAndQuoteIt)
+{
+  std::vector<double> t, e;
+  std::vector<int> lines;
+  std::vector<std::string> texts;
+  ASSERT_EQ(parse_strain_table("# t strain\n0 0\n\n1 -0.1 # peak\n0.5 0\n", t, e, &lines, &texts), "");
+  EXPECT_EQ(lines, (std::vector<int>{2, 4, 5}));
+  EXPECT_EQ(texts[1], "1 -0.1");
+  // order and value errors name the file line, not the data row
+  EXPECT_NE(validate_table(t, e, 1, &lines, &texts).find("table line 5 '0.5 0'"), std::string::npos);
+  ASSERT_EQ(parse_strain_table("0 0\n\n1 nan\n", t, e, &lines, &texts), "");
+  const std::string msg = validate_table(t, e, 1, &lines, &texts);
+  EXPECT_NE(msg.find("table line 3 '1 nan'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not finite"), std::string::npos) << msg;
+  // without the line numbers: the data row, and the values
+  EXPECT_NE(validate_table(t, e, 1).find("table row 2 (time 1, strain nan)"), std::string::npos);
+}
