@@ -204,3 +204,33 @@ def test_file_without_checksum_reads_with_a_warning_and_cut_is_still_an_error(tm
         (folder / "cut.restart").write_bytes(legacy[:-cut])
         code, output = run_read(folder, folder / "cut.restart", 1)
         assert_clean_error(code, output, "cut.restart")
+
+
+def test_one_file_per_processor_is_checked_too(tmp_path, liggghts_bin):
+    """write_restart with '%' (a base file and one file per processor, no checksum): the
+    intact set reads with the no-checksum warning; a processor file cut short or with bytes
+    appended is an error naming that file."""
+    folder = tmp_path / "write"
+    harness.run(WRITE.replace("write_restart good.restart", "write_restart state.%.restart"),
+                folder, binary=liggghts_bin)
+    base, part = folder / "state.base.restart", folder / "state.0.restart"
+    assert base.exists() and part.exists()
+    variants = {"intact": part.read_bytes(), "cut": part.read_bytes()[:-8],
+                "long": part.read_bytes() + b"\0" * 8}
+    for name, data in variants.items():
+        run_dir = tmp_path / name
+        run_dir.mkdir()
+        shutil.copy(base, run_dir / base.name)
+        (run_dir / part.name).write_bytes(data)
+        (run_dir / "in.read").write_text(READ.format(file="state.%.restart"))
+        cmd = ["timeout", "-s", "KILL", str(TIMEOUT), str(liggghts_bin), "-echo", "screen",
+               "-in", "in.read"]
+        proc = subprocess.run(cmd, cwd=run_dir, env=harness.mpi_environment(), text=True,
+                              errors="replace", stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        if name == "intact":
+            assert proc.returncode == 0, proc.stdout[-2000:]
+            assert "no checksum" in proc.stdout
+            assert harness.parse_thermo(proc.stdout)[-1]["bs[1]"][-1] == 54
+        else:
+            assert_clean_error(proc.returncode, proc.stdout, "state.0.restart")
