@@ -75,7 +75,8 @@ namespace ContactModels {
       cmb(c), shear_offset(-1), tensile_strength(NULL), shear_strength(NULL), coeff_frict(NULL),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
-      absolute_damping(false), tangential_damping(true), forming(false), reach_factor(0.),
+      absolute_damping(false), tangential_damping(true), forming(false), radii_can_change(false),
+      reach_factor(0.),
       fix_events(NULL), fix_phase(NULL), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
@@ -201,6 +202,9 @@ namespace ContactModels {
       }
       fix_phase = modify->find_fix_style_strict("swell/shrink", 0);
       forming = SlakingBond::formation_requested(modify);
+      radii_can_change = false;
+      for (int f = 0; f < modify->nfix; f++)
+        if (modify->fix[f]->rad_mass_vary_flag) radii_can_change = true;
     }
 
     void beginPass(SurfacesIntersectData&, ForceData&, ForceData&)
@@ -259,7 +263,7 @@ namespace ContactModels {
       k.dt = update_history ? update->dt : 0.;
       const SlakingBond::BondMemory m = memory(hist, shear);
       const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, m, k);
-      if (!update_history) check_reach(sidata, hist, t, 0.);
+      if (!update_history || radii_can_change) check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
       const double fn_reference = -t.bond.kn*m.ref_overlap;
@@ -332,7 +336,7 @@ namespace ContactModels {
       k.dt = update_history ? update->dt : 0.;
 
       const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, memory(hist, shear), k);
-      if (!update_history) check_reach(scdata, hist, t, -overlap);
+      if (!update_history || radii_can_change) check_reach(scdata, hist, t, -overlap);
       if (r.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
         if (update_history) {
@@ -363,6 +367,7 @@ namespace ContactModels {
     double gap_tolerance;
     bool absolute_damping, tangential_damping;
     bool forming;         // form_bonds asked for bonds in this run (run 0)
+    bool radii_can_change;  // a fix varies radii in this run: the covered distance moves
     double reach_factor;  // contact distance factor - 1, fixed within a run
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
@@ -446,11 +451,12 @@ namespace ContactModels {
     }
 
     // An intact bond must stay within the contact distance until it breaks,
-    // or its history (the bond) would vanish uncounted. Checked when it forms
-    // and at each run's setup (the reach and the contact distance change only
-    // there). A bond that can open more than half the radius sum (huge
-    // t_mu/kn, not registered in full) is fine while its actual gap stays
-    // below half the covered distance: check_step follows it every step.
+    // or its history (the bond) would vanish uncounted. Checked when it forms,
+    // at each run's setup, and every step while a fix varies radii (the
+    // covered distance shrinks with them); otherwise nothing it depends on
+    // changes within a run. A bond that can open more than half the radius
+    // sum (huge t_mu/kn, not registered in full) is fine while its actual gap
+    // stays below half the covered distance; check_step guards every step.
     void check_reach(const SurfacesCloseData & d, const double *hist, const TypePair &t, double gap)
     {
       const double reach = -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;

@@ -163,28 +163,31 @@ def test_new_bond_takes_over_the_loaded_tangential_spring(run_liggghts):
 
 
 # ---------------------------------------------------------- reach error messages
-def test_huge_reach_stops_once_the_gap_passes_half_the_covered_distance(run_liggghts):
+def test_huge_reach_stops_before_the_bond_can_leave_the_contact_distance(run_liggghts):
     """t_mu = 1e12 N: the reach (1e4 m) is not registered, the factor is 1 + 0.5 (half the
-    smallest radius), which covers 0.5 mm for two 1 mm spheres; pulled apart at 1 m/s the
-    run stops once the gap reaches 0.25 mm, naming the gap and advising a factor."""
-    script = driven_pair(D, (1.0, 0.0, 0.0), 3000, props(t_mu=1e12, c_mu=1e12))
+    smallest radius), which covers 0.5 mm for two 1 mm spheres. Pulled apart at 1 m/s
+    (1e-7 m per step) the bond never breaks, and the run stops in the step whose next gap,
+    with twice this step's separation, would reach the covered 0.5 mm: the bond is never
+    carried out of the neighbour list unseen."""
+    script = driven_pair(D, (1.0, 0.0, 0.0), 6000, props(t_mu=1e12, c_mu=1e12))
     run = run_liggghts(script, check=False)
     assert run.returncode != 0
     message = run.error_message()
-    assert "cohesion bond/linear: the intact bond between atoms 1 and 2 has opened a gap of" \
-        in message, message
-    gap = float(message.split("opened a gap of ")[1].split(" m")[0])
-    assert 0.25e-3 <= gap <= 0.25e-3 + 1.01e-7
-    assert "half of the 0.0005 m the contact distance factor 1.5 covers" in message
-    assert f"neigh_modify contact_distance_factor {1 + 4 * gap / D:g}" in message
-    assert "lower bondTensileStrength" in message
+    assert "cohesion bond/linear: the intact bond between atoms 1 and 2 (gap" in message, message
+    gap = float(message.split("(gap ")[1].split(" m)")[0])
+    step = 1.0 * DT
+    assert 0.5e-3 - 3.01 * step <= gap <= 0.5e-3 - 0.99 * step
+    assert "contact distance factor 1.5" in message
+    factor = float(message.split("neigh_modify contact_distance_factor ")[1].split("'")[0])
+    assert factor == pytest.approx(1 + 2 * (gap + 2 * step) / D, rel=1e-5)
 
 
 def test_reach_beyond_the_covered_distance_asks_for_a_factor(run_liggghts):
     """t_mu/kn = 0.2 mm registers factor 1.4 at the run's start (covering 0.4 mm at
     D = 1 mm). The pair shrinks (swell/shrink, alpha_sh = 0.6) with the bond pulling the
     free spheres together; below D/D_ini = 0.5 the covered distance 0.4 mm*D/D_ini is
-    less than the 0.2 mm reach, and the run stops with the factor to set."""
+    less than the 0.2 mm reach, and the run stops with the factor to set: while radii can
+    change (a fix that varies them is defined), the reach is checked every step."""
     script = bs.header() + f"""create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {D - 1e-7!r} 0 0 units box
 set atom * diameter {D} density {RHO}
