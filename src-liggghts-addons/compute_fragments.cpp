@@ -149,6 +149,8 @@ void ComputeFragments::label_fragments()
   for (;;) {
     std::copy(label.begin(), label.begin() + nlocal, before.begin());
     SlakingDEM::lower_to_component_minimum(edges, label);
+    // with newton off both ranks list a straddling pair, so the forward exchange alone
+    // would do; the reverse one also joins a pair whose two copies disagree on the state
     comm->reverse_comm_compute(this);
     comm->forward_comm_compute(this);
     int changed = 0, changed_any = 0;

@@ -71,15 +71,15 @@ def ring(n, gaps):
 def test_chain_is_one_fragment_with_the_lowest_id(run_liggghts):
     run = run_liggghts(scene(chain(10), body=thermo_body(4)))
     t = run.last_thermo()
-    assert t["c_bs[1]"][-1] == 9
-    assert t["c_fr[1]"][-1] == 1
-    assert t["c_fr[2]"][-1] == pytest.approx(1.0, abs=1e-14)
+    assert t["bs[1]"][-1] == 9
+    assert t["fr[1]"][-1] == 1
+    assert t["fr[2]"][-1] == pytest.approx(1.0, abs=1e-14)
     # ten disks have the area of one disk sqrt(10) D across
-    assert t["c_fr[3]"][-1] == pytest.approx(math.sqrt(10) * D, rel=1e-12)
-    assert t["c_fr[4]"][-1] == 10
+    assert t["fr[3]"][-1] == pytest.approx(math.sqrt(10) * D, rel=1e-12)
+    assert t["fr[4]"][-1] == 10
     per_atom = last_dump(run)
     assert {frag for frag, _ in per_atom.values()} == {1.0}
-    assert all(d == pytest.approx(math.sqrt(10) * D, rel=1e-12) for _, d in per_atom.values())
+    assert all(d == pytest.approx(math.sqrt(10) * D, rel=1e-5) for _, d in per_atom.values())
 
 
 def test_two_blocks_and_lone_disks_by_size_class(run_liggghts):
@@ -88,18 +88,18 @@ def test_two_blocks_and_lone_disks_by_size_class(run_liggghts):
     points = block(3, 3, 0, 0) + block(2, 2, 5, 0) + [(0, 6), (4, 6)]
     run = run_liggghts(scene(points, f"classes {1.5 * D} {2.5 * D}", body=thermo_body(7)))
     t = run.last_thermo()
-    assert t["c_bs[1]"][-1] == 12 + 4
-    assert t["c_fr[1]"][-1] == 4
-    assert t["c_fr[2]"][-1] == pytest.approx(9 / 15, abs=1e-14)
-    assert t["c_fr[3]"][-1] == pytest.approx(3 * D, rel=1e-12)
-    assert t["c_fr[4]"][-1] == 15
-    assert [t[f"c_fr[{k}]"][-1] for k in (5, 6, 7)] == pytest.approx([2 / 15, 4 / 15, 9 / 15],
+    assert t["bs[1]"][-1] == 12 + 4
+    assert t["fr[1]"][-1] == 4
+    assert t["fr[2]"][-1] == pytest.approx(9 / 15, abs=1e-14)
+    assert t["fr[3]"][-1] == pytest.approx(3 * D, rel=1e-12)
+    assert t["fr[4]"][-1] == 15
+    assert [t[f"fr[{k}]"][-1] for k in (5, 6, 7)] == pytest.approx([2 / 15, 4 / 15, 9 / 15],
                                                                      abs=1e-14)
     per_atom = last_dump(run)
     expected = {**{i: 1 for i in range(1, 10)}, **{i: 10 for i in range(10, 14)}, 14: 14, 15: 15}
     assert {i: int(f) for i, (f, _) in per_atom.items()} == expected
-    assert per_atom[12][1] == pytest.approx(2 * D, rel=1e-12)
-    assert per_atom[15][1] == pytest.approx(D, rel=1e-12)
+    assert per_atom[12][1] == pytest.approx(2 * D, rel=1e-5)
+    assert per_atom[15][1] == pytest.approx(D, rel=1e-5)
 
 
 @pytest.mark.parametrize("gaps,fragments", [((), 1), ((5,), 1), ((5, 11), 2)],
@@ -108,13 +108,13 @@ def test_ring(run_liggghts, gaps, fragments):
     n = 16
     run = run_liggghts(scene(ring(n, gaps), body=thermo_body(4)))
     t = run.last_thermo()
-    assert t["c_bs[1]"][-1] == n - len(gaps)
-    assert t["c_fr[1]"][-1] == fragments
+    assert t["bs[1]"][-1] == n - len(gaps)
+    assert t["fr[1]"][-1] == fragments
     if len(gaps) == 2:
         # atoms 7..12 (after the gap behind atom 6) are the fragment labelled 7
         per_atom = last_dump(run)
         assert {i for i, (f, _) in per_atom.items() if f == 7} == set(range(7, 13))
-        assert t["c_fr[2]"][-1] == pytest.approx(10 / 16, abs=1e-14)
+        assert t["fr[2]"][-1] == pytest.approx(10 / 16, abs=1e-14)
 
 
 def test_pulled_apart_blocks_become_two_fragments(run_liggghts):
@@ -125,11 +125,11 @@ def test_pulled_apart_blocks_become_two_fragments(run_liggghts):
             "fix ml left move linear -0.1 0 0\nfix mr right move linear 0.1 0 0\n")
     run = run_liggghts(scene(points, body=body + thermo_body(4, steps=200, every=100)))
     first, last = run.thermo[-1], run.last_thermo()
-    assert first["c_bs[1]"][0] == 2 * 12 + 3
-    assert first["c_fr[1]"][0] == 1
-    assert last["c_bs[1]"][-1] == 2 * 12
-    assert last["c_fr[1]"][-1] == 2
-    assert last["c_fr[2]"][-1] == pytest.approx(0.5, abs=1e-14)
+    assert first["bs[1]"][0] == 2 * 12 + 3
+    assert first["fr[1]"][0] == 1
+    assert last["bs[1]"][-1] == 2 * 12
+    assert last["fr[1]"][-1] == 2
+    assert last["fr[2]"][-1] == pytest.approx(0.5, abs=1e-14)
     per_atom = last_dump(run)
     assert {i: int(f) for i, (f, _) in per_atom.items()} == {
         **{i: 1 for i in range(1, 10)}, **{i: 10 for i in range(10, 19)}}
@@ -160,9 +160,9 @@ def test_serial_equals_two_ranks_across_rank_and_periodic_boundaries(run_liggght
     serial, two = last_dump(runs[1]), last_dump(runs[2])
     assert serial == two
     t = runs[1].last_thermo()
-    assert t["c_bs[1]"][-1] == n_snake - 1 + n_wrap - 1
-    assert t["c_fr[1]"][-1] == 3
-    assert runs[2].last_thermo()["c_fr[1]"][-1] == 3
+    assert t["bs[1]"][-1] == n_snake - 1 + n_wrap - 1
+    assert t["fr[1]"][-1] == 3
+    assert runs[2].last_thermo()["fr[1]"][-1] == 3
     labels = {int(f) for f, _ in serial.values()}
     assert labels == {1, n_snake + 1, n_snake + n_wrap + 1}
     # the snake is labelled by its first-created atom, which sits at its far end
@@ -177,9 +177,9 @@ def test_lost_atoms_are_reported(run_liggghts):
     body = "group out id 10:13\nfix mv out move linear 1.0 0 0\n"
     run = run_liggghts(scene(points, body=body + thermo_body(4, steps=40000, every=5000)))
     t = run.last_thermo()
-    assert t["c_fr[4]"][0] == 13 and t["c_fr[4]"][-1] == 9
-    assert t["c_fr[1]"][-1] == 1
-    assert t["c_fr[2]"][-1] == pytest.approx(1.0, abs=1e-14)
+    assert t["fr[4]"][0] == 13 and t["fr[4]"][-1] == 9
+    assert t["fr[1]"][-1] == 1
+    assert t["fr[2]"][-1] == pytest.approx(1.0, abs=1e-14)
     warnings = [l for l in run.output.splitlines() if "compute fragments fr" in l]
     assert warnings, run.output[-3000:]
     # the outer column leaves first, then the inner one

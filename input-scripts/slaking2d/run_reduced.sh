@@ -17,7 +17,8 @@
 # default 0.1, the paper's; smaller only for tests), CACHE (specimen folder, default
 # specimen_cache).
 # The specimen (seed 1; 10,531 disks at 0.1 m) is prepared once into CACHE and reused.
-# Writes OUT/t_mu_<T>/ (results.json, snapshot_t*.png, enlarged_final.png, bonds.png,
+# Writes OUT/t_mu_<T>/ (results.json with, for MODEL=paper, the slake-durability and jar
+# slake indices of postprocess/slaking_indices.py; snapshot_t*.png, enlarged_final.png, bonds.png,
 # counts and logs), OUT/bonds_all.png and OUT/results.json (all runs, with wall times).
 # Large files (dumps, restarts) stay in the run folders; .gitignore keeps them out of git.
 set -euo pipefail
@@ -27,7 +28,8 @@ speedup=${SPEEDUP:-100}
 model=${MODEL:-paper}
 case $model in
   paper) ramp=${RAMP:-0.5}; default_bin=$repo/build/liggghts
-         model_files=(-var contact_file ../common/contact_bond.in -var swell_file ../common/swell_fix.in) ;;
+         model_files=(-var contact_file ../common/contact_bond.in -var swell_file ../common/swell_fix.in
+                      -var measures_file ../common/fragments_slaking.in) ;;
   stock) ramp=${RAMP:-0}; default_bin=/usr/bin/liggghts
          model_files=(-var contact_file ../common/contact_stock_sjkr.in -var swell_file ../common/swell_adapt_stock.in)
          if [ "$ramp" != 0 ]; then
@@ -71,6 +73,9 @@ for t_mu in $t_mus; do
   wall=$(( $(date +%s) - start ))
   echo "reduced: t_mu = $t_mu done in $wall s wall"
   $py "$repo/postprocess/slaking2d.py" "$run" --speedup "$speedup" > "$run/postprocess.log"
+  if [ "$model" = paper ]; then  # the engineers' slaking indices from the fragments
+    $py "$repo/postprocess/slaking_indices.py" "$run" >> "$run/postprocess.log"
+  fi
   runs+=("$run") labels+=(--label "t_mu = $t_mu N") walls+=("$t_mu:$wall")
 done
 $py "$repo/postprocess/slaking2d.py" --compare "${runs[@]}" "${labels[@]}" \

@@ -1,0 +1,263 @@
+#!/usr/bin/python3
+"""The 2D laboratory tests (compression, direct tension, Brazilian) on reduced specimens:
+run them, read their strengths and the elastic modulus, and tabulate a parameter series.
+
+    /usr/bin/python3 lab_tests.py series --out DIR [--envelopes shifted cutoff slip] \
+        [--params 500:0 1000:0 500:500] [--tests compression tension brazilian]
+
+A series runs every test for every envelope and (t_mu, c_mu) pair, writes DIR/results.json
+(strengths, E, UCS/sigma_t, the cost of every run) and prints a Markdown table.
+
+Strengths, per unit thickness, in kN/m2:
+- UCS: the peak of in.compression2d's stress;
+- sigma_t (direct): the peak of in.tension2d's grip stress;
+- sigma_t (Brazilian): 2 P_peak / (pi D), in.brazilian2d's sigma_kPa column;
+- E: the compression curve's least-squares slope between 10 % and 40 % of the UCS, on the
+  rise before the peak (the tangent modulus of the linear part; 2D, MPa).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from compression2d import read_curve  # noqa: E402
+from results import write_results  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+SCENES = REPO / "input-scripts"
+TESTS = ("compression", "tension", "brazilian")
+ENVELOPES = {"shifted": {}, "cutoff": {"envelope_cutoff": "on"}, "slip": {"envelope_slip": "on"}}
+
+# Reduced specimens (seed 1): compression and tension on the 20 x 40 mm rectangle
+# (0.2 x the paper's 100 x 200 mm, 844 disks), the Brazilian disk of D 30 mm cut from a
+# 32 mm square. `tiny` is for the seconds-long tests of the logic.
+SPECIMENS = {
+    "reduced": {"rect": ["--width", "0.1", "--height", "0.2", "--scale", "0.2"],
+                "square": ["--width", "0.032", "--height", "0.032"], "disk_diameter": 0.03},
+    "tiny": {"rect": ["--width", "0.006", "--height", "0.012"],
+             "square": ["--width", "0.008", "--height", "0.008"], "disk_diameter": 0.007},
+}
+# per test: scene, specimen shape, default variables (strain limits well past the peaks
+# of the reduced specimens: compression peaks at 1.4-1.9 % for t_mu 500-1000 N)
+SCENE = {
+    "compression": ("compression2d/in.compression2d", "rect",
+                    {"platen_half_width": 0.03, "strain_max": 0.03}),
+    "tension": ("tension2d/in.tension2d", "rect", {"strain_max": 0.006}),
+    "brazilian": ("brazilian2d/in.brazilian2d", "square",
+                  {"platen_half_width": 0.03, "strain_max": 0.03}),
+}
+LIGGGHTS = Path(os.environ.get("SLAKING_LIGGGHTS", REPO / "build" / "liggghts"))
+
+
+def mpi_environment() -> dict:
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+    return env
+
+
+# ------------------------------------------------------------------------ analysis
+
+def peak(curve, column="stress_kPa") -> dict:
+    k = int(np.argmax(curve[column]))
+    return {"strength_kPa": float(curve[column][k]), "strain_at_peak": float(curve["strain"][k]),
+            "peak_at_end": bool(k == len(curve[column]) - 1)}
+
+
+def modulus_MPa(curve, lo=0.1, hi=0.4) -> float:
+    """Slope of stress against strain on the rise before the peak, between lo and hi times
+    the peak stress (rows from the first one at or above lo*peak to the last one below
+    hi*peak before it is first reached)."""
+    s, e = curve["stress_kPa"], curve["strain"]
+    k_peak = int(np.argmax(s))
+    top = s[k_peak]
+    rise = np.arange(k_peak + 1)
+    first_hi = rise[s[rise] >= hi * top][0]
+    window = rise[(rise <= first_hi) & (s[rise] >= lo * top)]
+    if len(window) < 3:
+        raise ValueError(f"only {len(window)} rows between {lo} and {hi} of the peak: "
+                         "write stress rows more often (output_every) or load more slowly")
+    slope = np.polyfit(e[window], s[window], 1)[0]
+    return float(slope / 1000.0)
+
+
+def brazilian_sigma_t(peak_force_per_m, diameter) -> float:
+    """sigma_t = 2 P / (pi D t) with t = 1 m (2D forces are per metre): kN/m2."""
+    return 2.0 * peak_force_per_m / (np.pi * diameter) / 1000.0
+
+
+def analyse(kind, run_dir) -> dict:
+    curve = read_curve(run_dir)
+    out = peak(curve)
+    if kind == "compression":
+        out["E_MPa"] = modulus_MPa(curve)
+    frag = Path(run_dir) / "fragments.txt"
+    if frag.exists():
+        words = frag.read_text().split()
+        out.update({k: float(v) for k, v in zip(words[::2], words[1::2])})
+    return out
+
+
+# ------------------------------------------------------------------------ running
+
+def prepare_specimens(root, size="reduced", liggghts=LIGGGHTS) -> dict:
+    """The seeded specimens of `size` in root/specimens_<size> (made once)."""
+    spec = SPECIMENS[size]
+    paths = {}
+    for shape in ("rect", "square"):
+        work = Path(root) / f"specimens_{size}" / shape
+        if not (work / "specimen.data").exists():
+            subprocess.run([sys.executable, str(SCENES / "specimen" / "prepare_specimen.py"),
+                            "rect2d", *spec[shape], "--seed", "1", "--workdir", str(work),
+                            "--liggghts", str(liggghts)], check=True, env=mpi_environment(),
+                           stdout=subprocess.DEVNULL)
+        paths[shape] = work / "specimen.data"
+    return paths
+
+
+def run_test(kind, params: dict, run_dir, specimens: dict, size="reduced", envelope="shifted",
+             liggghts=LIGGGHTS, nprocs=1, extra: dict | None = None) -> dict:
+    """Runs one test in run_dir (its parent gets a `common` link) and returns its
+    strength (and E), the fragments at the end and the cost."""
+    if kind not in SCENE:
+        raise ValueError(f"test '{kind}' is not one of {', '.join(TESTS)}")
+    if envelope not in ENVELOPES:
+        raise ValueError(f"envelope '{envelope}' is not one of {', '.join(ENVELOPES)}")
+    scene, shape, defaults = SCENE[kind]
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    common = run_dir.parent / "common"
+    if not common.exists():
+        common.symlink_to(SCENES / "common")
+    shutil.copy(SCENES / scene, run_dir)
+    shutil.copy(specimens[shape], run_dir / "specimen.data")
+    for old in run_dir.glob("stress_strain.*.txt"):
+        old.unlink()
+    variables = dict(defaults)
+    if kind == "brazilian":
+        variables["disk_diameter"] = SPECIMENS[size]["disk_diameter"]
+    if kind in ("compression", "brazilian"):
+        variables["platen_half_width"] = SPECIMENS[size]["disk_diameter"]
+        subprocess.run([sys.executable, str(SCENES / "compression2d" / "make_platen_stl.py"),
+                        "--half-width", str(variables["platen_half_width"]),
+                        "--half-depth", "1.5e-3", "--out", str(run_dir / "platen.stl")],
+                       check=True, stdout=subprocess.DEVNULL)
+    if kind == "compression":
+        variables["contact_file"] = "../common/contact_bond.in"
+    variables.update(ENVELOPES[envelope])
+    variables.update(params)
+    variables.update(extra or {})
+    cmd = [str(liggghts), "-in", Path(scene).name, "-echo", "none", "-log", "log.liggghts"]
+    for name, value in variables.items():
+        cmd += ["-var", name, str(value)]
+    if nprocs > 1:
+        cmd = ["mpirun", "-np", str(nprocs)] + cmd
+    start = time.time()
+    with open(run_dir / "stdout.txt", "w") as out:
+        proc = subprocess.run(cmd, cwd=run_dir, env=mpi_environment(), stdout=out,
+                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    wall = time.time() - start
+    if proc.returncode != 0:
+        tail = (run_dir / "stdout.txt").read_text(errors="replace")[-2000:]
+        raise RuntimeError(f"{kind} run in {run_dir} exited {proc.returncode}:\n{tail}")
+    result = analyse(kind, run_dir)
+    log = (run_dir / "log.liggghts").read_text(errors="replace")
+    result["cost"] = {"wall_s": round(wall, 2), "ranks": nprocs,
+                      "particle_steps": particle_steps(log)}
+    return result
+
+
+def particle_steps(log: str) -> float:
+    """Sum over the runs of a log of atoms x steps ('Loop time of T on P procs for N steps
+    with A atoms')."""
+    total = 0.0
+    for line in log.splitlines():
+        if line.startswith("Loop time of"):
+            w = line.split()
+            total += float(w[w.index("for") + 1]) * float(w[w.index("with") + 1])
+    return total
+
+
+# ------------------------------------------------------------------------ series
+
+def ratio(ucs, sigma_t):
+    return ucs / sigma_t if sigma_t > 0 else None
+
+
+def table(results) -> str:
+    lines = ["| envelope | t_mu (N) | c_mu (N) | UCS (kN/m2) | E (MPa) | sigma_t direct (kN/m2) "
+             "| sigma_t Brazilian (kN/m2) | UCS/sigma_t direct | UCS/sigma_t Brazilian |",
+             "|---|---|---|---|---|---|---|---|---|"]
+
+    def fmt(v, spec=".4g"):
+        return "-" if v is None else format(v, spec)
+    for key, r in results["runs"].items():
+        c, t, b = (r.get(k, {}) for k in TESTS)
+        ucs, st, sb = c.get("strength_kPa"), t.get("strength_kPa"), b.get("strength_kPa")
+        lines.append(f"| {r['envelope']} | {r['t_mu']:g} | {r['c_mu']:g} | {fmt(ucs)} | "
+                     f"{fmt(c.get('E_MPa'))} | {fmt(st)} | {fmt(sb)} | "
+                     f"{fmt(ratio(ucs, st) if ucs and st else None, '.3g')} | "
+                     f"{fmt(ratio(ucs, sb) if ucs and sb else None, '.3g')} |")
+    return "\n".join(lines)
+
+
+def series(out, envelopes, pairs, tests, size="reduced", nprocs=1):
+    out = Path(out)
+    specimens = prepare_specimens(out, size)
+    path = out / "results.json"
+    results = json.loads(path.read_text()) if path.exists() else {"size": size, "runs": {}}
+    jobs = [(e, t, c, k) for e in envelopes for t, c in pairs for k in tests]
+    done_cost, start = 0.0, time.time()
+    for n, (envelope, t_mu, c_mu, kind) in enumerate(jobs):
+        key = f"{envelope} t_mu={t_mu:g} c_mu={c_mu:g}"
+        entry = results["runs"].setdefault(key, {"envelope": envelope, "t_mu": t_mu, "c_mu": c_mu})
+        if kind in entry:
+            continue
+        run_dir = out / "runs" / f"{envelope}_t{t_mu:g}_c{c_mu:g}_{kind}"
+        entry[kind] = run_test(kind, {"t_mu": t_mu, "c_mu": c_mu}, run_dir, specimens, size,
+                               envelope, nprocs=nprocs)
+        done_cost = time.time() - start
+        eta = done_cost / (n + 1) * (len(jobs) - n - 1)
+        print(f"[{n + 1}/{len(jobs)}] {key} {kind}: {entry[kind]['strength_kPa']:.4g} kN/m2 "
+              f"({entry[kind]['cost']['wall_s']:.0f} s; ETA {eta:.0f} s)", flush=True)
+        write_results(path, results)
+    print(table(results))
+    return results
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("series")
+    s.add_argument("--out", required=True)
+    s.add_argument("--envelopes", nargs="+", default=list(ENVELOPES), choices=list(ENVELOPES))
+    s.add_argument("--params", nargs="+", default=["500:0", "1000:0", "500:500"],
+                   help="t_mu:c_mu pairs, N")
+    s.add_argument("--tests", nargs="+", default=list(TESTS), choices=list(TESTS))
+    s.add_argument("--size", default="reduced", choices=list(SPECIMENS))
+    s.add_argument("--np", type=int, default=1)
+    a = p.parse_args(argv)
+    pairs = []
+    for item in a.params:
+        try:
+            t, c = (float(v) for v in item.split(":"))
+        except ValueError:
+            p.error(f"--params {item!r}: give t_mu:c_mu in N, e.g. 500:0")
+        pairs.append((t, c))
+    series(a.out, a.envelopes, pairs, a.tests, a.size, a.np)
+
+
+if __name__ == "__main__":
+    main()
