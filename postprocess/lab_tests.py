@@ -39,10 +39,13 @@ ENVELOPES = {"shifted": {}, "cutoff": {"envelope_cutoff": "on"}, "slip": {"envel
 
 # Reduced specimens (seed 1): compression and tension on the 20 x 40 mm rectangle
 # (0.2 x the paper's 100 x 200 mm, 844 disks), the Brazilian disk of D 30 mm cut from a
-# 32 mm square. `tiny` is for the seconds-long tests of the logic.
+# 32 mm square; `small` halves the lengths (10 x 20 mm, disk D 15 mm), a quarter of the
+# cost; `tiny` is for the seconds-long tests of the logic.
 SPECIMENS = {
     "reduced": {"rect": ["--width", "0.1", "--height", "0.2", "--scale", "0.2"],
                 "square": ["--width", "0.032", "--height", "0.032"], "disk_diameter": 0.03},
+    "small": {"rect": ["--width", "0.1", "--height", "0.2", "--scale", "0.1"],
+              "square": ["--width", "0.016", "--height", "0.016"], "disk_diameter": 0.015},
     "tiny": {"rect": ["--width", "0.006", "--height", "0.012"],
              "square": ["--width", "0.008", "--height", "0.008"], "disk_diameter": 0.007},
 }
@@ -50,8 +53,8 @@ SPECIMENS = {
 # of the reduced specimens: compression peaks at 1.4-1.9 % for t_mu 500-1000 N)
 SCENE = {
     "compression": ("compression2d/in.compression2d", "rect",
-                    {"platen_half_width": 0.03, "strain_max": 0.03}),
-    "tension": ("tension2d/in.tension2d", "rect", {"strain_max": 0.006}),
+                    {"platen_half_width": 0.03, "strain_max": 0.025}),
+    "tension": ("tension2d/in.tension2d", "rect", {"strain_max": 0.012, "output_every": 100}),
     "brazilian": ("brazilian2d/in.brazilian2d", "square",
                   {"platen_half_width": 0.03, "strain_max": 0.03}),
 }

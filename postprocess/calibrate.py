@@ -1,0 +1,235 @@
+#!/usr/bin/python3
+"""Calibration driver: laboratory targets UCS, sigma_t and E -> the micro-parameters kn,
+t_mu and c_mu of the paper's model, by root-finding on their monotone dependences, running
+the reduced 2D tests of lab_tests.py. One command:
+
+    /usr/bin/python3 calibrate.py --ucs 650 --sigma-t 120 --E 40 --out calib \
+        [--tension direct|brazilian] [--envelope shifted] [--size small] [--tol 0.05]
+
+Targets are per unit thickness as the 2D tests give them: UCS and sigma_t in kN/m2, E in
+MPa. Writes OUT/params.in (a parameter include file: `-var params_file` of the scenes in
+input-scripts/, e.g. in.compression2d, in.tension2d, in.slaking2d), OUT/record.json (every
+run with its parameters, results and cost) and prints progress, ETA and the residuals.
+
+The dependences it uses (measured: input-scripts/tension2d/README.md):
+- E is proportional to kn at a fixed kt/kn (linear springs; bonds do not break on the
+  rise where E is read), and the strengths do not depend on kn (bonds break at forces);
+- at a fixed ratio r = c_mu/t_mu the strengths are proportional to t_mu (every force
+  threshold scales with it), so UCS/sigma_t depends on r alone, and rises with it (a
+  larger shear strength helps compression more than tension).
+Steps: (1) kn from E; (2) r from UCS/sigma_t by bisection on [0, r_max], after checking
+that the target lies between the ratios at the ends, else an error that says what to
+change; (3) t_mu = sigma_t target / (sigma_t per unit t_mu at r), c_mu = r t_mu; (4) a
+check run of all tests, then secant corrections of t_mu (and kn) while a residual is
+above tol, at most max_checks times.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+class CalibrationError(ValueError):
+    """Targets that no parameter set reaches, or bad input: the message says what to change."""
+
+
+@dataclass
+class Targets:
+    ucs: float        # kN/m2
+    sigma_t: float    # kN/m2
+    E: float          # MPa
+
+    def check(self):
+        for name, value in (("UCS", self.ucs), ("sigma_t", self.sigma_t), ("E", self.E)):
+            if not value > 0:
+                raise CalibrationError(f"target {name} = {value}: give a value > 0")
+        if self.ucs <= self.sigma_t:
+            raise CalibrationError(f"target UCS = {self.ucs} kN/m2 is not above sigma_t = "
+                                   f"{self.sigma_t} kN/m2: rocks have UCS/sigma_t > 1 (mudstone "
+                                   "5-15); check the targets' units (both kN/m2)")
+
+
+@dataclass
+class Progress:
+    """Counts runs against a budget and prints an ETA from the mean cost so far."""
+    budget: int
+    done: int = 0
+    wall: float = 0.0
+    record: list = field(default_factory=list)
+    stream: object = sys.stdout
+
+    def log(self, what, params, result, cost_s):
+        self.done += 1
+        self.wall += cost_s
+        left = max(self.budget - self.done, 0)
+        eta = self.wall / self.done * left
+        self.record.append({"run": self.done, "what": what, "params": params,
+                            "result": result, "wall_s": round(cost_s, 2)})
+        print(f"[{self.done}/<={self.budget}] {what} kn {params['kn']:.4g} t_mu "
+              f"{params['t_mu']:.4g} c_mu {params['c_mu']:.4g}: " +
+              ", ".join(f"{k} {v:.4g}" for k, v in result.items()) +
+              f" ({cost_s:.0f} s; ETA <= {eta:.0f} s)", file=self.stream, flush=True)
+
+
+def bisect_ratio(q_of_r, q_target, r_lo, r_hi, tol, max_iter, q_lo=None, q_hi=None):
+    """r in [r_lo, r_hi] with q(r) = q_target for q rising with r. q_lo, q_hi: q at the
+    ends if known. Raises CalibrationError when the target is outside [q(r_lo), q(r_hi)]."""
+    q_lo = q_of_r(r_lo) if q_lo is None else q_lo
+    q_hi = q_of_r(r_hi) if q_hi is None else q_hi
+    if not q_lo <= q_target <= q_hi:
+        raise CalibrationError(
+            f"target UCS/sigma_t = {q_target:.3g} is outside what the model gives, "
+            f"{q_lo:.3g} (c_mu/t_mu = {r_lo:g}) to {q_hi:.3g} (c_mu/t_mu = {r_hi:g}): "
+            + ("raise the target UCS or lower sigma_t" if q_target < q_lo else
+               "lower the target UCS or raise sigma_t, or try another --envelope or a larger "
+               "--r-max") )
+    for _ in range(max_iter):
+        # regula falsi step, kept inside the bracket, with bisection as fallback
+        r = r_lo + (q_target - q_lo) * (r_hi - r_lo) / (q_hi - q_lo) if q_hi > q_lo else \
+            0.5 * (r_lo + r_hi)
+        r = min(max(r, r_lo + 0.1 * (r_hi - r_lo)), r_hi - 0.1 * (r_hi - r_lo))
+        q = q_of_r(r)
+        if abs(q / q_target - 1) <= tol:
+            return r, q
+        if q < q_target:
+            r_lo, q_lo = r, q
+        else:
+            r_hi, q_hi = r, q
+    raise CalibrationError(f"UCS/sigma_t did not reach {q_target:.3g} within {tol:.0%} in "
+                           f"{max_iter} steps (bracket c_mu/t_mu {r_lo:.3g}-{r_hi:.3g}, ratios "
+                           f"{q_lo:.3g}-{q_hi:.3g}): the scatter of the reduced tests may exceed "
+                           "the tolerance; raise --tol or use a larger --size")
+
+
+def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
+              max_iter=6, max_checks=3, stream=sys.stdout, record=None):
+    """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
+    tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
+    Every run is appended to `record` (a list, kept when an error stops the calibration).
+    Returns {"params", "results", "residuals", "record"}."""
+    targets.check()
+    progress = Progress(budget=2 + max_iter + max_checks, stream=stream,
+                        record=[] if record is None else record)
+
+    def run(what, kn, t_mu, c_mu, tests):
+        params = {"kn": kn, "t_mu": t_mu, "c_mu": c_mu}
+        start = time.time()
+        result = measure(kn, t_mu, c_mu, tests)
+        progress.log(what, params, result, time.time() - start)
+        return result
+
+    # (1) kn from E, (2) the ends of the ratio bracket at t_mu0 (their E is a check of 1)
+    first = run("E and ratio at c_mu = 0", kn0, t_mu0, 0.0, ("compression", "tension"))
+    kn = kn0 * targets.E / first["E"]
+    q_target = targets.ucs / targets.sigma_t
+    per_t_mu = {}
+
+    def q_of_r(r):
+        res = first if r == 0 else run(f"ratio at c_mu/t_mu = {r:.3g}", kn, t_mu0, r * t_mu0,
+                                       ("compression", "tension"))
+        per_t_mu[r] = res["sigma_t"] / t_mu0
+        return res["ucs"] / res["sigma_t"]
+
+    q_lo = q_of_r(0.0)
+    r, _ = (0.0, q_lo) if abs(q_lo / q_target - 1) <= tol else \
+        bisect_ratio(q_of_r, q_target, 0.0, r_max, tol, max_iter, q_lo=q_lo)
+    # (3) scale t_mu at that ratio, (4) check and correct
+    t_mu = targets.sigma_t / per_t_mu[r]
+    for _ in range(max_checks):
+        res = run("check", kn, t_mu, r * t_mu, ("compression", "tension"))
+        residuals = {"ucs": res["ucs"] / targets.ucs - 1, "sigma_t": res["sigma_t"] /
+                     targets.sigma_t - 1, "E": res["E"] / targets.E - 1}
+        if max(abs(v) for v in residuals.values()) <= tol:
+            break
+        t_mu *= targets.sigma_t / res["sigma_t"]
+        kn *= targets.E / res["E"]
+    else:
+        raise CalibrationError(
+            f"after {max_checks} corrections the residuals are " +
+            ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
+            f" (tolerance {tol:.0%}): the reduced tests scatter more than that; raise --tol, "
+            "use a larger --size, or accept the record's closest run")
+    params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
+    return {"params": params, "results": res, "residuals": residuals,
+            "record": progress.record}
+
+
+def include_file(path, result, targets: Targets, note=""):
+    p = result["params"]
+    text = (f"# Parameter include file written by postprocess/calibrate.py {note}\n"
+            f"# targets: UCS {targets.ucs:g} kN/m2, sigma_t {targets.sigma_t:g} kN/m2, "
+            f"E {targets.E:g} MPa; residuals: " +
+            ", ".join(f"{k} {v:+.2%}" for k, v in result["residuals"].items()) + "\n"
+            "# Read with -var params_file <this file>: `index` variables, so -var wins.\n"
+            f"variable kn   index {p['kn']:.6g}\n"
+            f"variable kt   index {p['kt']:.6g}\n"
+            f"variable t_mu index {p['t_mu']:.6g}\n"
+            f"variable c_mu index {p['c_mu']:.6g}\n")
+    Path(path).write_text(text)
+    return text
+
+
+def lab_measure(out, size="small", envelope="shifted", tension="direct", nprocs=1):
+    """measure() of calibrate() on the reduced 2D tests; every run in its own folder."""
+    import lab_tests as lt
+    out = Path(out)
+    specimens = lt.prepare_specimens(out, size)
+    counter = [0]
+    kind = {"direct": "tension", "brazilian": "brazilian"}[tension]
+
+    def measure(kn, t_mu, c_mu, tests):
+        counter[0] += 1
+        params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": c_mu}
+        result = {}
+        for test in tests:
+            name = kind if test == "tension" else test
+            r = lt.run_test(name, params, out / "runs" / f"{counter[0]:03d}_{name}", specimens,
+                            size, envelope, nprocs=nprocs)
+            if test == "compression":
+                result["ucs"], result["E"] = r["strength_kPa"], r["E_MPa"]
+            else:
+                result["sigma_t"] = r["strength_kPa"]
+            result[f"{name}_particle_steps"] = r["cost"]["particle_steps"]
+        return result
+    return measure
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--ucs", type=float, required=True, help="kN/m2")
+    p.add_argument("--sigma-t", type=float, required=True, help="kN/m2")
+    p.add_argument("--E", type=float, required=True, help="MPa")
+    p.add_argument("--tension", choices=["direct", "brazilian"], default="direct")
+    p.add_argument("--envelope", choices=["shifted", "cutoff", "slip"], default="shifted")
+    p.add_argument("--size", choices=["reduced", "small", "tiny"], default="small")
+    p.add_argument("--out", required=True)
+    p.add_argument("--tol", type=float, default=0.05)
+    p.add_argument("--r-max", type=float, default=2.0, help="largest c_mu/t_mu tried")
+    p.add_argument("--np", type=int, default=1)
+    a = p.parse_args(argv)
+    targets = Targets(a.ucs, a.sigma_t, a.E)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    record = []
+    try:
+        targets.check()  # before the specimens are made
+        result = calibrate(targets, lab_measure(out, a.size, a.envelope, a.tension, a.np),
+                           r_max=a.r_max, tol=a.tol, record=record)
+    except CalibrationError as err:
+        (out / "record.json").write_text(json.dumps({"error": str(err), "record": record},
+                                                    indent=1) + "\n")
+        sys.exit(f"calibrate.py: {err}")
+    (out / "record.json").write_text(json.dumps(result, indent=1) + "\n")
+    print(include_file(out / "params.in", result, targets,
+                       f"({a.envelope} envelope, {a.tension} tension, {a.size} specimens)"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,191 @@
+#!/usr/bin/python3
+"""The engineers' slaking indices from a 2D slaking run's fragments
+(input-scripts/slaking2d with -var measures_file ../common/fragments_slaking.in).
+
+    /usr/bin/python3 slaking_indices.py RUN_DIR [--speedup S] [--dt 5e-7] [--mesh M]
+
+Reads RUN_DIR/dump.*.fragments (each disk's fragment ID at the snapshot times, the phase
+ends of the paper's schedule) and counts.*.txt (bonds), and adds "slaking_indices" to
+RUN_DIR/results.json.
+
+Virtual slake-durability index (ISRM / ASTM D4644). After each wet-dry cycle, Id_k =
+100 x the mass fraction in fragments whose equivalent diameter is at least the mesh
+equivalent. The drum's 2 mm mesh holds back lumps of 40-60 g; we keep the mesh to lump
+ratio: mesh_eq = 2 mm x d_specimen / d_lump, with d_lump = 33.2 mm the sphere of a 50 g
+lump at 2600 kg/m3 and d_specimen the equivalent diameter of the intact specimen (its
+fragment at t = 0). Classes of Id2 after Dick, Shakoor & Wells 1994: low < 50, medium
+50-85, high > 85. The run has no drum: no tumbling, abrasion or impact, so this is an
+upper bound of what the drum would retain (breakage by swelling and shrinking only).
+Id for the drum's absolute 2 mm mesh is reported too.
+
+Jar slake class I_J (1-6), from the state at the end of the first wetting (the jar test
+immerses a dry lump, it does not dry it again). Our mapping, from the class wording:
+  the lump is still one piece (heaviest fragment >= 90 % of the mass):
+    6 "no change":                fractures < 0.1
+    5 "develops few fractures":    fractures <= 2
+    4 "forms several fractures":   fractures > 2
+  the lump has broken (heaviest fragment < 90 %):
+    1 "degrades to flakes or mud": >= 50 % of the mass in fragments below mesh_eq
+    3 "forms few chips":           <= 5 fragments at or above mesh_eq
+    2 "forms many chips":          more
+"fractures" counts broken bonds in units of one straight crack across the specimen: a
+line of length W crosses n W 2l/pi segments of length l scattered isotropically with
+density n (Cauchy-Crofton), so one crack across cuts N_bonds 2 d_mean / (pi W) bonds
+(W = d_specimen). Rates ("breaks rapidly / slowly") cannot be read: the schedule runs S
+times faster than water would act, and the test lasts 24 h.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from liggghts_io import read_dump  # noqa: E402
+from results import write_results  # noqa: E402
+
+DRUM_MESH = 2.0e-3            # m, ISRM / ASTM D4644
+LUMP_MASS = 0.050             # kg, middle of the 40-60 g lumps
+ROCK_DENSITY = 2600.0         # kg/m3, the disks' density (paper Sec. 3.2)
+D_LUMP = (6 * LUMP_MASS / (math.pi * ROCK_DENSITY)) ** (1 / 3)
+ONE_PIECE = 0.9               # heaviest fragment's mass fraction for "still one piece"
+MUD = 0.5                     # mass fraction below the mesh for "flakes or mud"
+FEW_CHIPS = 5
+FEW_FRACTURES = 2.0
+NO_FRACTURE = 0.1
+
+JAR_WORDS = {1: "degrades to a pile of flakes or mud", 2: "breaks rapidly and/or forms many chips",
+             3: "breaks rapidly and/or forms few chips",
+             4: "breaks slowly and/or forms several fractures",
+             5: "breaks slowly and/or develops few fractures", 6: "no change"}
+
+
+def fragments_of(frame) -> dict:
+    """{fragment ID: (mass, equivalent diameter)} of one dump frame (2D disks)."""
+    ids = frame["c_fragments[1]"]
+    area = math.pi * frame["radius"] ** 2
+    out = {}
+    for label in np.unique(ids):
+        sel = ids == label
+        a = float(area[sel].sum())
+        out[int(label)] = (a, math.sqrt(4 * a / math.pi))  # mass ~ area at one density
+    return out
+
+
+def retained_fraction(fragments: dict, mesh) -> float:
+    total = sum(m for m, _ in fragments.values())
+    return sum(m for m, d in fragments.values() if d >= mesh) / total
+
+
+def durability_class(id2) -> str:
+    """Dick, Shakoor & Wells 1994, on Id2 (%)."""
+    return "low" if id2 < 50 else ("medium" if id2 <= 85 else "high")
+
+
+def fractures(broken, bonds_formed, d_mean, width) -> float:
+    """Broken bonds in units of the bonds one straight crack across the specimen cuts."""
+    per_crack = bonds_formed * 2 * d_mean / (math.pi * width)
+    return broken / per_crack
+
+
+def jar_class(fragments: dict, mesh, n_fractures) -> int:
+    total = sum(m for m, _ in fragments.values())
+    heaviest = max(m for m, _ in fragments.values()) / total
+    if heaviest >= ONE_PIECE:
+        if n_fractures < NO_FRACTURE:
+            return 6
+        return 5 if n_fractures <= FEW_FRACTURES else 4
+    if 1 - retained_fraction(fragments, mesh) >= MUD:
+        return 1
+    chips = sum(1 for _, d in fragments.values() if d >= mesh)
+    return 3 if chips <= FEW_CHIPS else 2
+
+
+def read_counts(run_dir):
+    files = sorted(Path(run_dir).glob("counts.*.txt"))
+    if not files:
+        raise FileNotFoundError(f"no counts.*.txt in {run_dir}")
+    rows = np.vstack([np.loadtxt(f, comments="#", ndmin=2) for f in files])
+    return rows[np.argsort(rows[:, 0])]
+
+
+def analyse(run_dir, speedup, dt=5e-7, t_sw=2.0, t_sh=2.0, n_cycles=2, d_mean=1e-3):
+    dumps = sorted(Path(run_dir).glob("dump.*.fragments"))
+    if not dumps:
+        raise FileNotFoundError(f"no dump.*.fragments in {run_dir}: run in.slaking2d with "
+                                "-var measures_file ../common/fragments_slaking.in")
+    frames = {f["timestep"]: f for path in dumps for f in read_dump(path)}
+    counts = read_counts(run_dir)
+
+    def frame_at(paper_time):
+        step = round(paper_time / speedup / dt)
+        if step not in frames:
+            raise ValueError(f"no fragment snapshot at paper time {paper_time} s (step {step}); "
+                             f"snapshots at steps {sorted(frames)}")
+        return frames[step], step
+
+    def broken_at(step):
+        row = counts[np.argmin(abs(counts[:, 0] - step))]
+        return float(row[7] + row[8])
+
+    start, _ = frame_at(0.0)
+    initial = fragments_of(start)
+    d_specimen = max(d for _, d in initial.values())
+    mesh_eq = DRUM_MESH * d_specimen / D_LUMP
+    bonds_formed = float(counts[0, 6])
+    out = {"mesh_equivalent_m": mesh_eq, "specimen_equivalent_diameter_m": d_specimen,
+           "lump_equivalent_diameter_m": D_LUMP, "fragments_initial": len(initial)}
+    cycles = []
+    for k in range(1, n_cycles + 1):
+        frame, step = frame_at(k * (t_sw + t_sh))
+        frags = fragments_of(frame)
+        cycles.append({"cycle": k, "paper_time_s": k * (t_sw + t_sh), "fragments": len(frags),
+                       "Id_percent": 100 * retained_fraction(frags, mesh_eq),
+                       "Id_percent_2mm_mesh": 100 * retained_fraction(frags, DRUM_MESH),
+                       "heaviest_mass_fraction": max(m for m, _ in frags.values())
+                       / sum(m for m, _ in frags.values())})
+    out["slake_durability"] = cycles
+    if n_cycles >= 2:
+        out["Id2_percent"] = cycles[1]["Id_percent"]
+        out["Id2_class_dick_1994"] = durability_class(cycles[1]["Id_percent"])
+    wet, step = frame_at(t_sw)
+    frags = fragments_of(wet)
+    n_f = fractures(broken_at(step), bonds_formed, d_mean, d_specimen)
+    ij = jar_class(frags, mesh_eq, n_f)
+    total = sum(m for m, _ in frags.values())
+    out["jar_slake"] = {"paper_time_s": t_sw, "I_J": ij, "words": JAR_WORDS[ij],
+                        "heaviest_mass_fraction": max(m for m, _ in frags.values()) / total,
+                        "fines_mass_fraction": 1 - retained_fraction(frags, mesh_eq),
+                        "chips": sum(1 for _, d in frags.values() if d >= mesh_eq),
+                        "fractures": n_f, "broken_bonds": broken_at(step)}
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("run")
+    p.add_argument("--speedup", type=float, default=None,
+                   help="S (default: results.json's speedup)")
+    p.add_argument("--dt", type=float, default=5e-7)
+    p.add_argument("--results", default="results.json")
+    a = p.parse_args(argv)
+    speedup = a.speedup
+    if speedup is None:
+        import json
+        speedup = json.loads((Path(a.run) / a.results).read_text())["speedup"]
+    r = analyse(a.run, speedup, a.dt)
+    write_results(Path(a.run) / a.results, {"slaking_indices": r})
+    ids = ", ".join(f"Id{c['cycle']} {c['Id_percent']:.1f} %" for c in r["slake_durability"])
+    j = r["jar_slake"]
+    print(f"{a.run}: mesh equivalent {1000 * r['mesh_equivalent_m']:.2f} mm; {ids} "
+          f"({r.get('Id2_class_dick_1994', '-')}); jar slake I_J = {j['I_J']} ({j['words']}; "
+          f"heaviest {j['heaviest_mass_fraction']:.3f}, fractures {j['fractures']:.2f}, "
+          f"chips {j['chips']})")
+
+
+if __name__ == "__main__":
+    main()

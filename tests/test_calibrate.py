@@ -1,0 +1,104 @@
+"""The calibration driver (postprocess/calibrate.py): its logic on a synthetic model with
+the dependences it assumes (seconds), bad targets, the parameter include file read by a
+scene, and, marked long, recovering a known parameter set from its own reduced tests."""
+import io
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "postprocess"))
+import calibrate as cal  # noqa: E402
+
+
+def synthetic(kn, t_mu, c_mu, tests):
+    """E = 4e-7 kn MPa; strengths proportional to t_mu at a fixed r = c_mu/t_mu, with a
+    ratio UCS/sigma_t = 3.6 + 2 r / (1 + r) rising with r (the shape the reduced tests
+    show: 3.6 at r = 0, 5.5 at r = 1 for direct tension)."""
+    r = c_mu / t_mu
+    sigma_t = 0.166 * t_mu * (1 + 0.4 * r)
+    return {"ucs": sigma_t * (3.6 + 2 * r / (1 + r) * 1.9), "sigma_t": sigma_t,
+            "E": 4e-7 * kn}
+
+
+def targets_of(kn, t_mu, c_mu):
+    m = synthetic(kn, t_mu, c_mu, ())
+    return cal.Targets(m["ucs"], m["sigma_t"], m["E"])
+
+
+@pytest.mark.parametrize("known", [(1e8, 500.0, 0.0), (2e8, 800.0, 400.0), (5e7, 300.0, 450.0)])
+def test_recovers_a_known_set_of_the_synthetic_model(known):
+    kn, t_mu, c_mu = known
+    out = io.StringIO()
+    res = cal.calibrate(targets_of(kn, t_mu, c_mu), synthetic, tol=0.005, max_iter=30,
+                        stream=out)
+    p = res["params"]
+    assert p["kn"] == pytest.approx(kn, rel=0.01)
+    assert p["t_mu"] == pytest.approx(t_mu, rel=0.02)
+    assert p["c_mu"] == pytest.approx(c_mu, rel=0.05, abs=0.02 * t_mu)
+    assert max(abs(v) for v in res["residuals"].values()) <= 0.005
+    # progress lines with an ETA, one record per run
+    lines = out.getvalue().splitlines()
+    assert len(lines) == len(res["record"]) >= 2
+    assert all("ETA" in line for line in lines)
+    assert all("wall_s" in r and "params" in r for r in res["record"])
+
+
+def test_unreachable_ratio_says_what_to_change():
+    # UCS/sigma_t = 12 is above the synthetic model's 5.5 at c_mu/t_mu = 2
+    t = cal.Targets(ucs=1200.0, sigma_t=100.0, E=40.0)
+    record = []
+    with pytest.raises(cal.CalibrationError) as err:
+        cal.calibrate(t, synthetic, stream=io.StringIO(), record=record)
+    msg = str(err.value)
+    assert "UCS/sigma_t = 12" in msg and "lower the target UCS or raise sigma_t" in msg
+    assert len(record) == 2  # the runs at both ends of the bracket are kept
+    t = cal.Targets(ucs=200.0, sigma_t=100.0, E=40.0)
+    with pytest.raises(cal.CalibrationError) as err:
+        cal.calibrate(t, synthetic, stream=io.StringIO())
+    assert "raise the target UCS or lower sigma_t" in str(err.value)
+
+
+@pytest.mark.parametrize("ucs,sigma_t,E,words", [
+    (0.0, 100.0, 40.0, "target UCS = 0.0: give a value > 0"),
+    (500.0, -1.0, 40.0, "target sigma_t = -1.0: give a value > 0"),
+    (500.0, 100.0, 0.0, "target E = 0.0"),
+    (100.0, 200.0, 40.0, "is not above sigma_t"),
+])
+def test_bad_targets_are_errors(ucs, sigma_t, E, words):
+    with pytest.raises(cal.CalibrationError) as err:
+        cal.calibrate(cal.Targets(ucs, sigma_t, E), synthetic, stream=io.StringIO())
+    assert words in str(err.value)
+
+
+def test_command_line_error_exits_non_zero(tmp_path, capsys):
+    with pytest.raises(SystemExit) as ex:
+        cal.main(["--ucs", "100", "--sigma-t", "200", "--E", "40", "--out", str(tmp_path)])
+    assert "is not above sigma_t" in str(ex.value.code)
+
+
+def test_include_file_sets_the_parameters_of_a_scene(tmp_path, run_liggghts):
+    """The include file's values reach a scene; a -var on the command line still wins."""
+    res = {"params": {"kn": 2.5e8, "kt": 6.25e7, "t_mu": 321.0, "c_mu": 12.5},
+           "residuals": {"ucs": 0.01, "sigma_t": -0.02, "E": 0.0}}
+    text = cal.include_file(tmp_path / "params.in", res, cal.Targets(1, 0.5, 1))
+    assert "variable t_mu index 321" in text
+    script = (f"variable params_file index {tmp_path / 'params.in'}\n"
+              "include ${params_file}\n"
+              "variable kn index 1e8\nvariable t_mu index 500\nvariable c_mu index 0\n"
+              "print \"got kn ${kn} t_mu ${t_mu} c_mu ${c_mu}\"\n")
+    run = run_liggghts(script, variables={"c_mu": 7})
+    assert "got kn 2.5e+08 t_mu 321 c_mu 7" in run.output
+
+
+@pytest.mark.long
+def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
+    """Synthetic targets from the small specimens at kn 1.5e8, t_mu 700, c_mu 350: the
+    driver must find them within 5 % (about 10-15 runs of 1-2 minutes each)."""
+    measure = cal.lab_measure(tmp_path, size="small")
+    known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 350.0}
+    m = measure(known["kn"], known["t_mu"], known["c_mu"], ("compression", "tension"))
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), measure, tol=0.05)
+    for name, value in known.items():
+        assert res["params"][name] == pytest.approx(value, rel=0.05), res
