@@ -17,11 +17,11 @@ The dependences it uses (measured: input-scripts/tension2d/README.md):
 - at a fixed ratio r = c_mu/t_mu the strengths are proportional to t_mu (every force
   threshold scales with it), so UCS/sigma_t depends on r alone, and rises with it (a
   larger shear strength helps compression more than tension).
-Steps: (1) kn from E; (2) r from UCS/sigma_t by bisection on [0, r_max], after checking
+Steps: (1) kn from E; (2) r from UCS/sigma_t by regula falsi on [0, r_max], after checking
 that the target lies between the ratios at the ends, else an error that says what to
 change; (3) t_mu = sigma_t target / (sigma_t per unit t_mu at r), c_mu = r t_mu; (4) a
-check run of all tests, then secant corrections of t_mu (and kn) while a residual is
-above tol, at most max_checks times.
+check run. While a residual is above tol, another pass from the checked kn and t_mu (the
+ratio drifts a little with t_mu/kn: 3.0, 3.6, 4.0 at t_mu 250, 500, 1000 N, c_mu = 0).
 """
 from __future__ import annotations
 
@@ -108,56 +108,61 @@ def bisect_ratio(q_of_r, q_target, r_lo, r_hi, tol, max_iter, q_lo=None, q_hi=No
 
 
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
-              max_iter=6, max_checks=3, stream=sys.stdout, record=None):
+              max_iter=6, max_passes=3, stream=sys.stdout, record=None):
     """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
     tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
-    Every run is appended to `record` (a list, kept when an error stops the calibration).
-    Returns {"params", "results", "residuals", "record"}."""
+    Each pass finds c_mu/t_mu at the current t_mu, scales t_mu to sigma_t and checks; the
+    next pass starts from the checked t_mu and kn (UCS/sigma_t drifts with t_mu/kn, as
+    overlaps grow with the forces). Every run is appended to `record` (a list, kept when
+    an error stops the calibration). Returns {"params", "results", "residuals", "record"}."""
     targets.check()
-    progress = Progress(budget=2 + max_iter + max_checks, stream=stream,
+    progress = Progress(budget=max_passes * (3 + max_iter), stream=stream,
                         record=[] if record is None else record)
+    tests = ("compression", "tension")
 
-    def run(what, kn, t_mu, c_mu, tests):
+    def run(what, kn, t_mu, c_mu):
         params = {"kn": kn, "t_mu": t_mu, "c_mu": c_mu}
         start = time.time()
         result = measure(kn, t_mu, c_mu, tests)
         progress.log(what, params, result, time.time() - start)
         return result
 
-    # (1) kn from E, (2) the ends of the ratio bracket at t_mu0 (their E is a check of 1)
-    first = run("E and ratio at c_mu = 0", kn0, t_mu0, 0.0, ("compression", "tension"))
-    kn = kn0 * targets.E / first["E"]
+    def residuals_of(res):
+        return {"ucs": res["ucs"] / targets.ucs - 1, "sigma_t": res["sigma_t"] /
+                targets.sigma_t - 1, "E": res["E"] / targets.E - 1}
+
     q_target = targets.ucs / targets.sigma_t
-    per_t_mu = {}
+    kn, t_mu, first = kn0, t_mu0, None
+    for n_pass in range(1, max_passes + 1):
+        if first is None:  # (1) kn from E
+            first = run(f"pass {n_pass}: c_mu = 0", kn, t_mu, 0.0)
+            kn *= targets.E / first["E"]
+        per_t_mu = {0.0: first["sigma_t"] / t_mu}
 
-    def q_of_r(r):
-        res = first if r == 0 else run(f"ratio at c_mu/t_mu = {r:.3g}", kn, t_mu0, r * t_mu0,
-                                       ("compression", "tension"))
-        per_t_mu[r] = res["sigma_t"] / t_mu0
-        return res["ucs"] / res["sigma_t"]
+        def q_of_r(r, t_mu=t_mu, kn=kn):
+            res = run(f"pass {n_pass}: c_mu/t_mu = {r:.3g}", kn, t_mu, r * t_mu)
+            per_t_mu[r] = res["sigma_t"] / t_mu
+            return res["ucs"] / res["sigma_t"]
 
-    q_lo = q_of_r(0.0)
-    r, _ = (0.0, q_lo) if abs(q_lo / q_target - 1) <= tol else \
-        bisect_ratio(q_of_r, q_target, 0.0, r_max, tol, max_iter, q_lo=q_lo)
-    # (3) scale t_mu at that ratio, (4) check and correct
-    t_mu = targets.sigma_t / per_t_mu[r]
-    for _ in range(max_checks):
-        res = run("check", kn, t_mu, r * t_mu, ("compression", "tension"))
-        residuals = {"ucs": res["ucs"] / targets.ucs - 1, "sigma_t": res["sigma_t"] /
-                     targets.sigma_t - 1, "E": res["E"] / targets.E - 1}
+        # (2) the ratio, (3) t_mu from sigma_t at that ratio, (4) the check
+        q_lo = first["ucs"] / first["sigma_t"]
+        r = 0.0 if abs(q_lo / q_target - 1) <= tol else \
+            bisect_ratio(q_of_r, q_target, 0.0, r_max, tol, max_iter, q_lo=q_lo)[0]
+        t_mu = targets.sigma_t / per_t_mu[r]
+        res = run(f"pass {n_pass}: check", kn, t_mu, r * t_mu)
+        residuals = residuals_of(res)
         if max(abs(v) for v in residuals.values()) <= tol:
-            break
-        t_mu *= targets.sigma_t / res["sigma_t"]
+            params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
+            return {"params": params, "results": res, "residuals": residuals,
+                    "record": progress.record}
         kn *= targets.E / res["E"]
-    else:
-        raise CalibrationError(
-            f"after {max_checks} corrections the residuals are " +
-            ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
-            f" (tolerance {tol:.0%}): the reduced tests scatter more than that; raise --tol, "
-            "use a larger --size, or accept the record's closest run")
-    params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
-    return {"params": params, "results": res, "residuals": residuals,
-            "record": progress.record}
+        t_mu *= targets.sigma_t / res["sigma_t"]
+        first = None
+    raise CalibrationError(
+        f"after {max_passes} passes the residuals are " +
+        ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
+        f" (tolerance {tol:.0%}): the reduced tests scatter more than that; raise --tol, "
+        "use a larger --size, or take the record's closest run")
 
 
 def include_file(path, result, targets: Targets, note=""):

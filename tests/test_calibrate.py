@@ -22,6 +22,24 @@ def synthetic(kn, t_mu, c_mu, tests):
             "E": 4e-7 * kn}
 
 
+def drifting(kn, t_mu, c_mu, tests):
+    """The synthetic model with a ratio that also grows with t_mu/kn, as the reduced tests'
+    (3.0, 3.6, 4.0 at t_mu 250, 500, 1000 N): the first pass misses, later passes converge."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] *= (t_mu / kn / 5e-6) ** 0.15
+    return m
+
+
+def test_later_passes_correct_the_drift_of_the_ratio():
+    kn, t_mu, c_mu = 1e8, 900.0, 300.0
+    m = drifting(kn, t_mu, c_mu, ())
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), drifting, tol=0.01,
+                        max_iter=30, max_passes=5, stream=io.StringIO())
+    assert any(r["what"].startswith("pass 2") for r in res["record"])
+    assert res["params"]["t_mu"] == pytest.approx(t_mu, rel=0.03)
+    assert res["params"]["c_mu"] == pytest.approx(c_mu, rel=0.1)
+
+
 def targets_of(kn, t_mu, c_mu):
     m = synthetic(kn, t_mu, c_mu, ())
     return cal.Targets(m["ucs"], m["sigma_t"], m["E"])
