@@ -6,7 +6,8 @@
 
 Reads RUN_DIR/dump.*.fragments (each disk's fragment ID at the snapshot times, the phase
 ends of the paper's schedule) and counts.*.txt (bonds), and adds "slaking_indices" to
-RUN_DIR/results.json.
+RUN_DIR/results.json. The lump is the specimen's bonded body at t = 0 (its heaviest
+fragment); disks that were unbonded from the start (rattlers) are left out.
 
 Virtual slake-durability index (ISRM / ASTM D4644). After each wet-dry cycle, Id_k =
 100 x the mass fraction in fragments whose equivalent diameter is at least the mesh
@@ -19,7 +20,8 @@ upper bound of what the drum would retain (breakage by swelling and shrinking on
 Id for the drum's absolute 2 mm mesh is reported too.
 
 Jar slake class I_J (1-6), from the state at the end of the first wetting (the jar test
-immerses a dry lump, it does not dry it again). Our mapping, from the class wording:
+immerses a dry lump, it does not dry it again); the same mapping on the state after all
+the cycles is reported as jar_slake_after_cycles. Our mapping, from the class wording:
   the lump is still one piece (heaviest fragment >= 90 % of the mass):
     6 "no change":                fractures < 0.1
     5 "develops few fractures":    fractures <= 2
@@ -63,10 +65,12 @@ JAR_WORDS = {1: "degrades to a pile of flakes or mud", 2: "breaks rapidly and/or
              5: "breaks slowly and/or develops few fractures", 6: "no change"}
 
 
-def fragments_of(frame) -> dict:
-    """{fragment ID: (mass, equivalent diameter)} of one dump frame (2D disks)."""
-    ids = frame["c_fragments[1]"]
-    area = math.pi * frame["radius"] ** 2
+def fragments_of(frame, lump_ids=None) -> dict:
+    """{fragment ID: (mass, equivalent diameter)} of one dump frame (2D disks), of the
+    disks whose atom IDs are in lump_ids (all when None)."""
+    keep = np.ones(len(frame["id"]), bool) if lump_ids is None else np.isin(frame["id"], lump_ids)
+    ids = frame["c_fragments[1]"][keep]
+    area = math.pi * frame["radius"][keep] ** 2
     out = {}
     for label in np.unique(ids):
         sel = ids == label
@@ -131,17 +135,22 @@ def analyse(run_dir, speedup, dt=5e-7, t_sw=2.0, t_sh=2.0, n_cycles=2, d_mean=1e
         row = counts[np.argmin(abs(counts[:, 0] - step))]
         return float(row[7] + row[8])
 
+    # the lump is the specimen's bonded body at the start: disks that had no contact when
+    # the bonds formed (rattlers) were never part of it, and are left out of every measure
     start, _ = frame_at(0.0)
     initial = fragments_of(start)
-    d_specimen = max(d for _, d in initial.values())
+    lump_label = max(initial, key=lambda k: initial[k][0])
+    lump_ids = start["id"][start["c_fragments[1]"] == lump_label]
+    d_specimen = initial[lump_label][1]
     mesh_eq = DRUM_MESH * d_specimen / D_LUMP
     bonds_formed = float(counts[0, 6])
     out = {"mesh_equivalent_m": mesh_eq, "specimen_equivalent_diameter_m": d_specimen,
-           "lump_equivalent_diameter_m": D_LUMP, "fragments_initial": len(initial)}
+           "lump_equivalent_diameter_m": D_LUMP, "fragments_initial": len(initial),
+           "lump_disks": int(len(lump_ids)), "rattlers_left_out": int(len(start["id"]) - len(lump_ids))}
     cycles = []
     for k in range(1, n_cycles + 1):
         frame, step = frame_at(k * (t_sw + t_sh))
-        frags = fragments_of(frame)
+        frags = fragments_of(frame, lump_ids)
         cycles.append({"cycle": k, "paper_time_s": k * (t_sw + t_sh), "fragments": len(frags),
                        "Id_percent": 100 * retained_fraction(frags, mesh_eq),
                        "Id_percent_2mm_mesh": 100 * retained_fraction(frags, DRUM_MESH),
@@ -151,16 +160,21 @@ def analyse(run_dir, speedup, dt=5e-7, t_sw=2.0, t_sh=2.0, n_cycles=2, d_mean=1e
     if n_cycles >= 2:
         out["Id2_percent"] = cycles[1]["Id_percent"]
         out["Id2_class_dick_1994"] = durability_class(cycles[1]["Id_percent"])
-    wet, step = frame_at(t_sw)
-    frags = fragments_of(wet)
-    n_f = fractures(broken_at(step), bonds_formed, d_mean, d_specimen)
-    ij = jar_class(frags, mesh_eq, n_f)
-    total = sum(m for m, _ in frags.values())
-    out["jar_slake"] = {"paper_time_s": t_sw, "I_J": ij, "words": JAR_WORDS[ij],
-                        "heaviest_mass_fraction": max(m for m, _ in frags.values()) / total,
-                        "fines_mass_fraction": 1 - retained_fraction(frags, mesh_eq),
-                        "chips": sum(1 for _, d in frags.values() if d >= mesh_eq),
-                        "fractures": n_f, "broken_bonds": broken_at(step)}
+    def jar(paper_time):
+        frame, step = frame_at(paper_time)
+        frags = fragments_of(frame, lump_ids)
+        n_f = fractures(broken_at(step), bonds_formed, d_mean, d_specimen)
+        ij = jar_class(frags, mesh_eq, n_f)
+        total = sum(m for m, _ in frags.values())
+        return {"paper_time_s": paper_time, "I_J": ij, "words": JAR_WORDS[ij],
+                "heaviest_mass_fraction": max(m for m, _ in frags.values()) / total,
+                "fines_mass_fraction": 1 - retained_fraction(frags, mesh_eq),
+                "chips": sum(1 for _, d in frags.values() if d >= mesh_eq),
+                "fractures": n_f, "broken_bonds": broken_at(step)}
+    # the jar test proper: one immersion of a dry lump; and, for comparison, the same
+    # mapping on the state after all the wet-dry cycles
+    out["jar_slake"] = jar(t_sw)
+    out["jar_slake_after_cycles"] = jar(n_cycles * (t_sw + t_sh))
     return out
 
 
@@ -184,7 +198,7 @@ def main(argv=None):
     print(f"{a.run}: mesh equivalent {1000 * r['mesh_equivalent_m']:.2f} mm; {ids} "
           f"({r.get('Id2_class_dick_1994', '-')}); jar slake I_J = {j['I_J']} ({j['words']}; "
           f"heaviest {j['heaviest_mass_fraction']:.3f}, fractures {j['fractures']:.2f}, "
-          f"chips {j['chips']})")
+          f"chips {j['chips']}); after the cycles I_J = {r['jar_slake_after_cycles']['I_J']}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,139 @@
+"""The laboratory test scenes (input-scripts/tension2d, brazilian2d) with known answers, and
+their post-processing (postprocess/lab_tests.py).
+
+Direct tension of a column of bonded disks: the grips are the two end disks, the five bonds
+are springs kn in series, so the grip stress rises as kn (L_free/5) strain / W and the
+column breaks at a force t_mu: sigma_t = t_mu / W, into one fragment more per broken bond."""
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import liggghts_harness as harness
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "postprocess"))
+import lab_tests  # noqa: E402
+from compression2d import read_curve  # noqa: E402
+
+D, KN, A = 1.0e-3, 1.0e8, 0.9999e-3
+
+
+def disks_data(centres, d=D):
+    rows = "".join(f"{k + 1} 1 {d} 2600 {x} {y} 0\n" for k, (x, y) in enumerate(centres))
+    xs, ys = [c[0] for c in centres], [c[1] for c in centres]
+    return (f"disks\n\n{len(centres)} atoms\n1 atom types\n\n"
+            f"{min(xs) - d} {max(xs) + d} xlo xhi\n{min(ys) - d} {max(ys) + d} ylo yhi\n"
+            f"-2.4e-3 2.4e-3 zlo zhi\n\nAtoms\n\n{rows}")
+
+
+def case(tmp_path, scene, data):
+    work = tmp_path / "case"
+    work.mkdir()
+    shutil.copy(REPO / "input-scripts" / scene, work)
+    shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")
+    (work / "specimen.data").write_text(data)
+    return work
+
+
+def run_scene(work, name, liggghts_bin, check=True, **variables):
+    return harness.run((work / name).read_text(), work, binary=liggghts_bin,
+                       variables=variables, check=check)
+
+
+def test_tension_of_a_column_breaks_at_t_mu(tmp_path, liggghts_bin):
+    t_mu = 50.0
+    work = case(tmp_path, "tension2d/in.tension2d", disks_data([(0.0, k * A) for k in range(6)]))
+    run = run_scene(work, "in.tension2d", liggghts_bin, t_mu=t_mu, grip_depth=6e-4,
+                    v_pull=0.002, strain_max=1.2e-3, output_every=10, thermo_every=500)
+    curve = read_curve(work)
+    peak = lab_tests.peak(curve)
+    assert peak["strength_kPa"] == pytest.approx(t_mu / D / 1000, rel=0.02)
+    # the elastic rise: five springs in series over the free length, one disk wide
+    free = 5 * A + D - 2 * 6e-4
+    rising = (curve["stress_kPa"] > 0.2 * peak["strength_kPa"]) & \
+             (curve["stress_kPa"] < 0.8 * peak["strength_kPa"]) & \
+             (curve["strain"] < peak["strain_at_peak"])
+    slope = np.polyfit(curve["strain"][rising], curve["stress_kPa"][rising], 1)[0]
+    assert slope == pytest.approx(KN * free / 5 / D / 1000, rel=0.02)
+    words = (work / "fragments.txt").read_text().split()
+    result = dict(zip(words[::2], map(float, words[1::2])))
+    # the first break releases the others' stored tension, and the recoil may break more
+    # bonds in tension: a chain has one fragment more per broken bond
+    assert result["bonds"] < 5 and result["broken_tension"] == 5 - result["bonds"]
+    assert result["fragments"] == 6 - result["bonds"]
+    assert run.last_thermo()["Atoms"][-1] == 6
+
+
+def test_tension_grip_deeper_than_half_the_specimen_is_an_error(tmp_path, liggghts_bin):
+    work = case(tmp_path, "tension2d/in.tension2d", disks_data([(0.0, k * A) for k in range(6)]))
+    run = run_scene(work, "in.tension2d", liggghts_bin, check=False, grip_depth=0.004)
+    assert run.returncode != 0
+    assert "grip_depth = 0.004 m leaves no free length" in run.output
+
+
+def test_brazilian_disk_is_cut_and_loaded_symmetrically(tmp_path, liggghts_bin):
+    specimens = lab_tests.prepare_specimens(tmp_path, "tiny", liggghts_bin)
+    run_dir = tmp_path / "runs" / "brazilian"
+    res = lab_tests.run_test("brazilian", {"t_mu": 500, "c_mu": 0, "strain_max": 0.01},
+                             run_dir, specimens, "tiny", liggghts=liggghts_bin)
+    frame = harness_dump(run_dir / "dump.final.particles")
+    geometry = dict(l.split()[1::2] for l in (run_dir / "geometry.vars").read_text().splitlines())
+    diameter = float(geometry["diameter0"])
+    # the disk: every centre within D/2 - d_mean/2 of the middle, the edge at most D/2 out
+    centre = np.array([float(geometry["x_mid"]), float(geometry["y_bottom0"]) + diameter / 2])
+    r = np.hypot(frame["x"] - centre[0], frame["y"] - centre[1]) + frame["radius"]
+    assert r.max() <= 0.5 * lab_tests.SPECIMENS["tiny"]["disk_diameter"] + 0.7e-3
+    assert diameter == pytest.approx(lab_tests.SPECIMENS["tiny"]["disk_diameter"], abs=1.5e-3)
+    curve = read_curve(run_dir)
+    k = int(np.argmax(curve["stress_kPa"]))
+    # sigma column = 2 P / (pi D), P the mean platen force; both platens carry the load
+    p_mean = 0.5 * (curve["f_top"][k] + curve["f_bottom"][k])
+    assert curve["stress_kPa"][k] == pytest.approx(lab_tests.brazilian_sigma_t(p_mean, diameter),
+                                                   rel=2e-5)  # 6 digits in the file
+    assert curve["f_top"][k] == pytest.approx(curve["f_bottom"][k], rel=0.1)
+    assert res["strength_kPa"] == curve["stress_kPa"][k]
+    assert res["cost"]["particle_steps"] > 0
+
+
+def harness_dump(path):
+    from liggghts_io import read_dump
+    return read_dump(path)[-1]
+
+
+def test_brazilian_disk_larger_than_the_specimen_is_an_error(tmp_path, liggghts_bin):
+    work = case(tmp_path, "brazilian2d/in.brazilian2d",
+                disks_data([(i * A, j * A) for i in range(3) for j in range(3)]))
+    run = run_scene(work, "in.brazilian2d", liggghts_bin, check=False, disk_diameter=0.01)
+    assert run.returncode != 0
+    assert "disk_diameter = 0.01 m is larger than the specimen" in run.output
+
+
+def test_brazilian_formula():
+    # P = 1 kN per metre on a 50 mm disk: 2 P / (pi D t) = 12.73 kN/m2
+    assert lab_tests.brazilian_sigma_t(1000.0, 0.05) == pytest.approx(2000 / (math.pi * 0.05) / 1000)
+
+
+def test_modulus_of_a_known_curve():
+    strain = np.linspace(0, 0.02, 201)
+    stress = np.where(strain < 0.01, 40e3 * strain, 400 - 20e3 * (strain - 0.01))  # kPa
+    curve = {"strain": strain, "stress_kPa": stress}
+    assert lab_tests.modulus_MPa(curve) == pytest.approx(40.0, rel=1e-9)
+    with pytest.raises(ValueError, match="rows between"):
+        lab_tests.modulus_MPa({"strain": strain[::50], "stress_kPa": stress[::50]})
+
+
+def test_particle_steps_from_a_log():
+    log = ("Loop time of 1.2 on 2 procs for 1000 steps with 844 atoms\n"
+           "Loop time of 0.1 on 2 procs for 10 steps with 840 atoms, finish time x\n")
+    assert lab_tests.particle_steps(log) == 844000 + 8400
+
+
+def test_unknown_test_or_envelope_is_an_error(tmp_path):
+    with pytest.raises(ValueError, match="test 'shear' is not one of compression"):
+        lab_tests.run_test("shear", {}, tmp_path, {}, "tiny")
+    with pytest.raises(ValueError, match="envelope 'round' is not one of shifted"):
+        lab_tests.run_test("tension", {}, tmp_path, {}, "tiny", envelope="round")
