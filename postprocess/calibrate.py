@@ -78,8 +78,9 @@ class Progress:
 
 
 def bisect_ratio(q_of_r, q_target, r_lo, r_hi, tol, max_iter, q_lo=None, q_hi=None):
-    """r in [r_lo, r_hi] with q(r) = q_target for q rising with r. q_lo, q_hi: q at the
-    ends if known. Raises CalibrationError when the target is outside [q(r_lo), q(r_hi)]."""
+    """r in [r_lo, r_hi] with q(r) = q_target for q rising with r (or, after max_iter steps,
+    the closest one tried). q_lo, q_hi: q at the ends if known. Raises CalibrationError when
+    the target is outside [q(r_lo), q(r_hi)]."""
     q_lo = q_of_r(r_lo) if q_lo is None else q_lo
     q_hi = q_of_r(r_hi) if q_hi is None else q_hi
     if not q_lo <= q_target <= q_hi:
@@ -89,22 +90,24 @@ def bisect_ratio(q_of_r, q_target, r_lo, r_hi, tol, max_iter, q_lo=None, q_hi=No
             + ("raise the target UCS or lower sigma_t" if q_target < q_lo else
                "lower the target UCS or raise sigma_t, or try another --envelope or a larger "
                "--r-max") )
+    best = None
     for _ in range(max_iter):
         # regula falsi step, kept inside the bracket, with bisection as fallback
         r = r_lo + (q_target - q_lo) * (r_hi - r_lo) / (q_hi - q_lo) if q_hi > q_lo else \
             0.5 * (r_lo + r_hi)
         r = min(max(r, r_lo + 0.1 * (r_hi - r_lo)), r_hi - 0.1 * (r_hi - r_lo))
         q = q_of_r(r)
+        if best is None or abs(q / q_target - 1) < abs(best[1] / q_target - 1):
+            best = (r, q)
         if abs(q / q_target - 1) <= tol:
             return r, q
         if q < q_target:
             r_lo, q_lo = r, q
         else:
             r_hi, q_hi = r, q
-    raise CalibrationError(f"UCS/sigma_t did not reach {q_target:.3g} within {tol:.0%} in "
-                           f"{max_iter} steps (bracket c_mu/t_mu {r_lo:.3g}-{r_hi:.3g}, ratios "
-                           f"{q_lo:.3g}-{q_hi:.3g}): the scatter of the reduced tests may exceed "
-                           "the tolerance; raise --tol or use a larger --size")
+    # the reduced tests' strengths come in steps (each a crack), so q may be flat over part
+    # of the bracket: take the closest run; the check run and the next pass judge it
+    return best
 
 
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,

@@ -5,6 +5,7 @@ import io
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
@@ -38,6 +39,21 @@ def test_later_passes_correct_the_drift_of_the_ratio():
     assert any(r["what"].startswith("pass 2") for r in res["record"])
     assert res["params"]["t_mu"] == pytest.approx(t_mu, rel=0.03)
     assert res["params"]["c_mu"] == pytest.approx(c_mu, rel=0.1)
+
+
+def stepped(kn, t_mu, c_mu, tests):
+    """UCS in steps of 4 %, as a reduced test's peak jumps from one crack to the next: the
+    ratio is flat over parts of the bracket, and the driver must still land within 5 %."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] = 1.04 ** round(np.log(m["ucs"]) / np.log(1.04))
+    return m
+
+
+def test_flat_steps_of_the_ratio_still_converge_within_the_tolerance():
+    m = synthetic(1e8, 700.0, 175.0, ())
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), stepped, tol=0.05,
+                        stream=io.StringIO())
+    assert max(abs(v) for v in res["residuals"].values()) <= 0.05
 
 
 def targets_of(kn, t_mu, c_mu):
