@@ -2,7 +2,8 @@
 """The engineers' slaking indices from a 2D slaking run's fragments
 (input-scripts/slaking2d with -var measures_file ../common/fragments_slaking.in).
 
-    /usr/bin/python3 slaking_indices.py RUN_DIR [--speedup S] [--dt 5e-7] [--mesh M]
+    /usr/bin/python3 slaking_indices.py RUN_DIR [--speedup S] [--dt 5e-7]
+    /usr/bin/python3 slaking_indices.py --table RUN_DIR [RUN_DIR ...]   # Markdown table
 
 Reads RUN_DIR/dump.*.fragments (each disk's fragment ID at the snapshot times, the phase
 ends of the paper's schedule) and counts.*.txt (bonds), and adds "slaking_indices" to
@@ -178,20 +179,72 @@ def analyse(run_dir, speedup, dt=5e-7, t_sw=2.0, t_sh=2.0, n_cycles=2, d_mean=1e
     return out
 
 
+def fragment_pictures(run_dir, speedup, dt=5e-7, times=(2.0, 8.0)):
+    """fragments_t<T>.png: the disks at paper times T coloured by the equivalent diameter of
+    their fragment (mm; lone disks at about 1 mm, the intact lump at its own size)."""
+    from render2d import render
+    particles = {f["timestep"]: f for p in sorted(Path(run_dir).glob("dump.*.particles"))
+                 for f in read_dump(p)}
+    fragments = {f["timestep"]: f for p in sorted(Path(run_dir).glob("dump.*.fragments"))
+                 for f in read_dump(p)}
+    written = []
+    for t in times:
+        step = round(t / speedup / dt)
+        if step not in particles or step not in fragments:
+            continue
+        pos, frag = particles[step], fragments[step]
+        if not np.array_equal(pos["id"], frag["id"]):
+            raise ValueError(f"step {step}: the particle and fragment dumps hold other atoms")
+        path = Path(run_dir) / f"fragments_t{t:.2f}.png"
+        render(path, pos["x"], pos["y"], pos["radius"], values=1e3 * frag["c_fragments[2]"],
+               label="fragment equivalent diameter (mm)", title=f"t = {t:.2f} s (paper time)",
+               dpi=80)
+        written.append(path.name)
+    return written
+
+
+def table(run_dirs, results_name="results.json") -> str:
+    """A Markdown table of the indices of several analysed runs (folders t_mu_<T>)."""
+    import json
+    lines = ["| t_mu (N) | bonds broken at 8 s | Id1 (%) | Id2 (%) | Id2 class (Dick 1994) | "
+             "Id2 with the drum's 2 mm mesh (%) | I_J after immersion (heaviest, fractures, "
+             "chips) | I_J after the cycles |", "|---|---|---|---|---|---|---|---|"]
+    for run in run_dirs:
+        r = json.loads((Path(run) / results_name).read_text())
+        s = r["slaking_indices"]
+        c1, c2 = s["slake_durability"][:2]
+        j, jc = s["jar_slake"], s["jar_slake_after_cycles"]
+        lines.append(f"| {Path(run).name.replace('t_mu_', '')} | {100 * r['broken_fraction']:.1f} % | "
+                     f"{c1['Id_percent']:.1f} | {c2['Id_percent']:.1f} | "
+                     f"{s['Id2_class_dick_1994']} | {c2['Id_percent_2mm_mesh']:.1f} | "
+                     f"**{j['I_J']}** ({j['heaviest_mass_fraction']:.3f}, {j['fractures']:.2f}, "
+                     f"{j['chips']}) | {jc['I_J']} |")
+    return "\n".join(lines)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("run")
+    p.add_argument("run", nargs="+", help="a run folder (with --table: several)")
+    p.add_argument("--table", action="store_true",
+                   help="print a Markdown table of runs already analysed")
     p.add_argument("--speedup", type=float, default=None,
                    help="S (default: results.json's speedup)")
     p.add_argument("--dt", type=float, default=5e-7)
     p.add_argument("--results", default="results.json")
     a = p.parse_args(argv)
+    if a.table:
+        print(table(a.run, a.results))
+        return
+    if len(a.run) != 1:
+        p.error("give one run folder (or --table with several)")
+    a.run = a.run[0]
     speedup = a.speedup
     if speedup is None:
         import json
         speedup = json.loads((Path(a.run) / a.results).read_text())["speedup"]
     r = analyse(a.run, speedup, a.dt)
+    r["images"] = fragment_pictures(a.run, speedup, a.dt)
     write_results(Path(a.run) / a.results, {"slaking_indices": r})
     ids = ", ".join(f"Id{c['cycle']} {c['Id_percent']:.1f} %" for c in r["slake_durability"])
     j = r["jar_slake"]
