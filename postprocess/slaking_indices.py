@@ -145,9 +145,16 @@ def analyse(run_dir, speedup, dt=5e-7, t_sw=2.0, t_sh=2.0, n_cycles=2, d_mean=1e
     d_specimen = initial[lump_label][1]
     mesh_eq = DRUM_MESH * d_specimen / D_LUMP
     bonds_formed = float(counts[0, 6])
+    d_disk_max = 2 * float(start["radius"].max())
     out = {"mesh_equivalent_m": mesh_eq, "specimen_equivalent_diameter_m": d_specimen,
            "lump_equivalent_diameter_m": D_LUMP, "fragments_initial": len(initial),
            "lump_disks": int(len(lump_ids)), "rattlers_left_out": int(len(start["id"]) - len(lump_ids))}
+    if mesh_eq <= d_disk_max:
+        # a sieve finer than the grains keeps every grain: Id cannot fall, say so
+        out["warning"] = (f"the mesh equivalent {1000 * mesh_eq:.2f} mm is not above the largest "
+                          f"disk ({1000 * d_disk_max:.2f} mm): lone disks are retained and Id "
+                          "cannot show disintegration; use a specimen above "
+                          f"{1000 * D_LUMP * d_disk_max / DRUM_MESH:.0f} mm")
     cycles = []
     for k in range(1, n_cycles + 1):
         frame, step = frame_at(k * (t_sw + t_sh))
@@ -248,6 +255,8 @@ def main(argv=None):
     write_results(Path(a.run) / a.results, {"slaking_indices": r})
     ids = ", ".join(f"Id{c['cycle']} {c['Id_percent']:.1f} %" for c in r["slake_durability"])
     j = r["jar_slake"]
+    if "warning" in r:
+        print(f"{a.run}: WARNING: {r['warning']}")
     print(f"{a.run}: mesh equivalent {1000 * r['mesh_equivalent_m']:.2f} mm; {ids} "
           f"({r.get('Id2_class_dick_1994', '-')}); jar slake I_J = {j['I_J']} ({j['words']}; "
           f"heaviest {j['heaviest_mass_fraction']:.3f}, fractures {j['fractures']:.2f}, "

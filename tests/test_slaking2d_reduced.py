@@ -34,7 +34,16 @@ def test_driver_strong_bonds_keep_shape_weak_ones_lose_most(tmp_path, liggghts_b
     assert len(strong["snapshots"]) == 5  # paper times 0, 2, 4, 6, 8 s
     assert weak["broken_fraction"] > 0.5
     assert weak["snapshots"][-1]["area_change"] > 0.2
-    for name in ("bonds_all.png", "t_mu_0.1/enlarged_final.png", "t_mu_10000/bonds.png"):
+    # the engineers' indices (postprocess/slaking_indices.py, from compute fragments): the
+    # strong block is unchanged; the weak one ends in pieces, none of them 90 % of it
+    s_strong, s_weak = strong["slaking_indices"], weak["slaking_indices"]
+    assert s_strong["jar_slake"]["I_J"] == 6 and s_strong["Id2_percent"] == pytest.approx(100)
+    assert s_weak["jar_slake_after_cycles"]["heaviest_mass_fraction"] < 0.9
+    assert s_weak["jar_slake_after_cycles"]["I_J"] <= 3
+    # a 10 mm specimen's mesh equivalent (0.6 mm) is finer than its disks: said so
+    assert "lone disks are retained" in s_weak["warning"]
+    for name in ("bonds_all.png", "t_mu_0.1/enlarged_final.png", "t_mu_10000/bonds.png",
+                 "t_mu_0.1/fragments_t8.00.png"):
         assert (tmp_path / "out" / name).stat().st_size > 0
     check_table(tmp_path / "out", combined)
 
