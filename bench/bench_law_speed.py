@@ -22,13 +22,16 @@ Neighbour settings, stated beside every figure:
       (1 + the reach of its bonds; 1.05 here), as a user of it gets without asking.
 Contestants alternate within each repeat; ratios are taken between runs of one repeat, to
 Debian's stock plain 'hooke/stiffness tangential history' in that repeat. Times are
-LIGGGHTS' own "Loop time"; YADE's is the wall time of O.run(steps) inside YADE.
+LIGGGHTS' own "Loop time"; YADE's is the wall time of O.run(steps) inside YADE. On a loaded
+machine wall time scatters with the other processes' share of the cores, so the CPU time of
+each whole run (start-up included, getrusage of the child processes) is recorded too.
 Results: bench/results/<out>.json and a Markdown table on stdout.
 """
 import argparse
 import json
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -125,15 +128,23 @@ def contestants(dim, data, steps, before):
     return c
 
 
+def child_cpu_seconds():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run_liggghts(c, workdir, nprocs):
+    """(loop seconds, steps, atoms, CPU seconds of the whole process tree)."""
+    cpu0 = child_cpu_seconds()
     run = harness.run(c["text"], workdir, nprocs=nprocs, binary=c.get("binary") or harness.OUR_BINARY)
+    cpu = child_cpu_seconds() - cpu0
     loop = last_loop_time(run.output)
     if c.get("bonds"):
         last = run.last_thermo()
         intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
         if not intact == formed > 0:
             raise SystemExit(f"{workdir}: {intact} bonds intact of {formed} formed: not all intact")
-    return loop.seconds, loop.steps, loop.atoms
+    return loop.seconds, loop.steps, loop.atoms, cpu
 
 
 YADE_SCRIPT = """
@@ -213,10 +224,12 @@ def main():
             for nprocs in args.procs:
                 label = f"{dim}_np{nprocs}"
                 runs = {name: [] for name in cs}
+                cpu = {name: [] for name in cs}
                 for rep in range(args.reps):
                     for name, c in cs.items():
-                        sec, steps, atoms = run_liggghts(c, Path(tmp) / f"{label}_{name}_{rep}", nprocs)
+                        sec, steps, atoms, cpu_s = run_liggghts(c, Path(tmp) / f"{label}_{name}_{rep}", nprocs)
                         runs[name].append(sec)
+                        cpu[name].append(cpu_s)
                         print(f"[{label}] rep {rep + 1}/{args.reps} {name:20s} {sec:8.3f} s "
                               f"{atoms * steps / sec / nprocs:.3g} particle-steps/s/core "
                               f"(load {os.getloadavg()[0]:.1f})", flush=True)
@@ -230,18 +243,23 @@ def main():
                 summary = {}
                 for name, secs in runs.items():
                     ratios = [s / r for s, r in zip(secs, ref)]
-                    summary[name] = {"seconds": secs,
+                    cpu_ratios = ([c / r for c, r in zip(cpu[name], cpu["stock_debian"])]
+                                  if name in cpu else None)
+                    summary[name] = {"seconds": secs, "cpu_seconds_whole_run": cpu.get(name),
+                                     "cpu_time_over_stock_plain": cpu_ratios and statistics.median(cpu_ratios),
                                      "particle_steps_per_s_per_core": atoms * args.steps / statistics.median(secs) / nprocs,
                                      "time_over_stock_plain": {"median": statistics.median(ratios),
                                                                "min": min(ratios), "max": max(ratios)}}
                 record["runs"][label] = {"atoms": atoms, "procs": nprocs, "contestants": summary}
                 print(f"\n{label}: {atoms} particles, {args.steps} steps, {nprocs} rank(s)")
-                print("| contestant | particle-steps/s/core | time / Debian stock plain: median (min..max) |")
-                print("| --- | --- | --- |")
+                print("| contestant | particle-steps/s/core | loop time / Debian stock plain: median (min..max) | CPU time of the whole run / Debian stock plain |")
+                print("| --- | --- | --- | --- |")
                 for name, s in summary.items():
                     r = s["time_over_stock_plain"]
+                    c = s["cpu_time_over_stock_plain"]
                     print(f"| {name} | {s['particle_steps_per_s_per_core']:.3g} | "
-                          f"{r['median']:.2f} ({r['min']:.2f}..{r['max']:.2f}) |")
+                          f"{r['median']:.2f} ({r['min']:.2f}..{r['max']:.2f}) | "
+                          f"{'-' if c is None else f'{c:.2f}'} |")
                 print(flush=True)
     out = REPO / "bench" / "results" / f"{args.out}.json"
     out.write_text(json.dumps(record, indent=2) + "\n")
