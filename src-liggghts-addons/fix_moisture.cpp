@@ -1,0 +1,879 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    fix moisture. Each mechanical step (post_force, after the pair forces
+    have updated the bond states) advances the water by time_scale*dt in
+    explicit sub-steps over the conducting pairs of this step: intact bonds
+    always, other pairs while they overlap. With newton off a pair whose
+    partner is a ghost is stored on both ranks; each rank updates only its
+    own atom, with the same flux, so water is conserved across ranks.
+    Documentation: docs/fix_moisture.txt
+------------------------------------------------------------------------- */
+
+#include "fix_moisture.h"
+
+#include <mpi.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <string>
+
+#include "atom.h"
+#include "bond_envelope_kernel.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_property_atom.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair_gran.h"
+#include "pair_gran_proxy.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace SlakingMoisture;
+
+namespace {
+
+enum GlobalOutput {
+  OUT_MEAN = 0, OUT_MIN, OUT_MAX, OUT_WATER_VOLUME, OUT_EXPOSED, OUT_SUBSTEPS,
+  OUT_WATER_TIME, OUT_BATH_PHASE, OUT_INFLOW, OUT_LIMIT, OUT_PAIRS, OUT_COORDINATION,
+  N_OUTPUTS
+};
+
+// moistureExposed values
+enum Exposure { NOT_EXPOSED = 0, EXPOSED_TO_WATER = 1, EXPOSED_TO_AIR = 2 };
+
+const int RESTART_VERSION = 1;
+const double MAX_GRID_CELLS = 5e7;
+
+}  // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
+  Fix(lmp, narg, arg),
+  diffusivity_(0.), time_scale_(1.), coordination_(0.), theta_init_(0.), water_fraction_(1.),
+  forced_substeps_(0), h_wet_(0.), h_dry_(0.), theta_air_(0.), have_level_(false), level_(0.),
+  grid_spacing_(0.), exposure_every_(100), swelling_(false), keep_density_(false),
+  fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
+  clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt),
+  inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
+  conducting_pairs_(0), bath_phase_exposure_(-1), exposure_step_(-1), state_offset_(-1),
+  x_build_(NULL), r_build_(NULL), nmax_build_(0)
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "Fix moisture needs per-particle radius and mass: use atom_style sphere "
+                      "or granular");
+  parse_args(narg, arg);
+
+  restart_global = 1;
+  vector_flag = 1;
+  size_vector = N_OUTPUTS;
+  global_freq = 1;
+  extvector = 0;
+  if (swelling_) {
+    rad_mass_vary_flag = 1;  // radius, rmass, density go to ghosts every step
+    force_reneighbor = 1;    // growth may force a neighbour-list rebuild
+    next_reneighbor = -1;
+  }
+}
+
+FixMoisture::~FixMoisture()
+{
+  memory->destroy(x_build_);
+  memory->destroy(r_build_);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixMoisture::number_arg(const char *keyword, const char *value, double lo, double hi,
+                               const char *range)
+{
+  char *end = NULL;
+  const double v = strtod(value, &end);
+  if (end == value || *end != '\0' || !std::isfinite(v) || v < lo || v > hi ||
+      (lo == 0. && hi == HUGE_VAL && strstr(range, "> 0") && v <= 0.)) {
+    const std::string msg = std::string("Fix moisture: ") + keyword + " = " + value +
+                            ": allowed is " + range;
+    error->all(FLERR, msg.c_str());
+  }
+  return v;
+}
+
+int FixMoisture::integer_arg(const char *keyword, const char *value, int lo)
+{
+  char *end = NULL;
+  const long v = strtol(value, &end, 10);
+  if (end == value || *end != '\0' || v < lo || v > 1000000000L) {
+    char msg[256];
+    snprintf(msg, sizeof(msg), "Fix moisture: %s = %s: allowed is an integer >= %d", keyword,
+             value, lo);
+    error->all(FLERR, msg);
+  }
+  return static_cast<int>(v);
+}
+
+void FixMoisture::parse_args(int narg, char **arg)
+{
+  bool have_D = false;
+  const char *swell_table = NULL;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    if (iarg + 1 >= narg) {
+      const std::string msg = std::string("Fix moisture: keyword ") + key + " needs a value";
+      error->all(FLERR, msg.c_str());
+    }
+    const char *val = arg[iarg+1];
+    if (!strcmp(key, "D")) {
+      diffusivity_ = number_arg(key, val, 0., HUGE_VAL, "a diffusivity > 0 (m^2/s)");
+      have_D = true;
+    }
+    else if (!strcmp(key, "time_scale"))
+      time_scale_ = number_arg(key, val, 0., HUGE_VAL, "a factor > 0 (water s per mechanical s)");
+    else if (!strcmp(key, "coordination"))
+      coordination_ = number_arg(key, val, 0., HUGE_VAL, "a mean coordination number > 0");
+    else if (!strcmp(key, "theta_init")) theta_init_ = number_arg(key, val, 0., 1., "0 <= theta <= 1");
+    else if (!strcmp(key, "water_fraction"))
+      water_fraction_ = number_arg(key, val, 0., HUGE_VAL, "a volume fraction > 0");
+    else if (!strcmp(key, "substeps")) forced_substeps_ = integer_arg(key, val, 1);
+    else if (!strcmp(key, "immerse")) bath_.t_wet = number_arg(key, val, 0., HUGE_VAL, "a duration >= 0 (s)");
+    else if (!strcmp(key, "dry")) bath_.t_dry = number_arg(key, val, 0., HUGE_VAL, "a duration >= 0 (s)");
+    else if (!strcmp(key, "cycles")) bath_.cycles = integer_arg(key, val, 0);
+    else if (!strcmp(key, "start")) bath_.start = number_arg(key, val, 0., HUGE_VAL, "a time >= 0 (s)");
+    else if (!strcmp(key, "h_wet"))
+      h_wet_ = number_arg(key, val, 0., HUGE_VAL, "a transfer coefficient > 0 (m/s)");
+    else if (!strcmp(key, "h_dry"))
+      h_dry_ = number_arg(key, val, 0., HUGE_VAL, "a transfer coefficient > 0 (m/s)");
+    else if (!strcmp(key, "theta_air")) theta_air_ = number_arg(key, val, 0., 1., "0 <= theta <= 1");
+    else if (!strcmp(key, "level")) {
+      level_ = number_arg(key, val, -HUGE_VAL, HUGE_VAL, "a finite coordinate (m)");
+      have_level_ = true;
+    }
+    else if (!strcmp(key, "grid")) grid_spacing_ = number_arg(key, val, 0., HUGE_VAL, "a spacing > 0 (m)");
+    else if (!strcmp(key, "exposure_every")) exposure_every_ = integer_arg(key, val, 1);
+    else if (!strcmp(key, "swell")) {
+      swelling_law_ = SwellingLaw::linear(number_arg(key, val, -1., HUGE_VAL, "a strain > -1"));
+      if (swelling_law_.strain[1] <= -1.)
+        error->all(FLERR, (std::string("Fix moisture: swell = ") + val +
+                           ": allowed is a strain > -1").c_str());
+      swelling_ = true;
+    }
+    else if (!strcmp(key, "swell_table")) { swell_table = val; swelling_ = true; }
+    else if (!strcmp(key, "mass") || !strcmp(key, "density")) {
+      if (strcmp(val, "constant")) {
+        const std::string msg = std::string("Fix moisture: ") + key + " " + val +
+          ": allowed are 'mass constant' (default) or 'density constant'";
+        error->all(FLERR, msg.c_str());
+      }
+      keep_density_ = !strcmp(key, "density");
+    }
+    else {
+      const std::string msg = std::string("Fix moisture: unknown keyword '") + key +
+        "': allowed are D, time_scale, coordination, theta_init, water_fraction, substeps, "
+        "immerse, dry, cycles, start, h_wet, h_dry, theta_air, level, grid, exposure_every, "
+        "swell, swell_table, mass, density";
+      error->all(FLERR, msg.c_str());
+    }
+  }
+  if (!have_D) error->all(FLERR, "Fix moisture: missing keyword D (allowed: a diffusivity > 0, m^2/s)");
+  const std::string msg = validate_schedule(bath_);
+  if (!msg.empty()) error->all(FLERR, ("Fix moisture: " + msg).c_str());
+  if (bath_.cycles > 0 && bath_.t_dry > 0. && !(h_dry_ > 0.))
+    error->all(FLERR, "Fix moisture: drying (dry > 0) needs h_dry, the transfer coefficient "
+                      "to the air (allowed: > 0, m/s)");
+  if (swell_table) read_swelling_table(swell_table);
+}
+
+/* rank 0 reads the file; every rank parses the same text and reaches the same verdict */
+void FixMoisture::read_swelling_table(const char *filename)
+{
+  std::string text;
+  int length = -1;
+  if (comm->me == 0) {
+    FILE *fp = fopen(filename, "r");
+    if (fp) {
+      char buf[4096];
+      size_t n;
+      while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, n);
+      fclose(fp);
+      length = static_cast<int>(text.size());
+    }
+  }
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  if (length < 0)
+    error->all(FLERR, (std::string("Fix moisture: swell_table = ") + filename +
+                       ": cannot open the file").c_str());
+  text.resize(length);
+  if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
+  const std::string msg = parse_swelling_table(text, swelling_law_);
+  if (!msg.empty())
+    error->all(FLERR, (std::string("Fix moisture: swell_table = ") + filename + ": " + msg).c_str());
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixMoisture::setmask()
+{
+  int mask = 0;
+  mask |= PRE_FORCE;
+  mask |= POST_FORCE;
+  if (swelling_) {
+    mask |= POST_INTEGRATE;
+    mask |= PRE_NEIGHBOR;
+  }
+  return mask;
+}
+
+/* ----------------------------------------------------------------------
+   the per-atom state: fixed names, so that the bond law finds theta and a
+   restart gives every property its values back when it is re-created
+------------------------------------------------------------------------- */
+
+void FixMoisture::create_property(FixPropertyAtom *&fix, const char *name, bool restart,
+                                  bool ghost, double value)
+{
+  char value_text[64];
+  snprintf(value_text, sizeof(value_text), "%.17g", value);
+  const char *fixarg[9] = { name, "all", "property/atom", name, "scalar",
+                            restart ? "yes" : "no", ghost ? "yes" : "no", "no", value_text };
+  fix = modify->add_fix_property_atom(9, const_cast<char**>(fixarg), style);
+}
+
+void FixMoisture::post_create()
+{
+  for (int f = 0; f < modify->nfix; f++)
+    if (modify->fix[f] != this && !strcmp(modify->fix[f]->style, style))
+      error->all(FLERR, "Fix moisture: only one fix moisture is allowed (its per-atom "
+                        "properties moistureTheta etc. have fixed names)");
+  const bool existed = modify->find_fix_property("moistureTheta", "property/atom", "scalar",
+                                                 0, 0, style, false) != NULL;
+  create_property(fix_theta_, "moistureTheta", true, true, 0.);
+  create_property(fix_dini_, "moistureDini", true, true, 0.);
+  create_property(fix_phase_, "moisturePhase", true, false, 0.);
+  create_property(fix_exposed_, "moistureExposed", false, false, 0.);
+  if (recent_restart || existed) return;
+  double *theta = fix_theta_->vector_atom;
+  double *dini = fix_dini_->vector_atom;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      theta[i] = theta_init_;
+      dini[i] = 2.*atom->radius[i];
+    }
+}
+
+void FixMoisture::pre_delete(bool unfixflag)
+{
+  if (!unfixflag) return;
+  modify->delete_fix("moistureTheta");
+  modify->delete_fix("moistureDini");
+  modify->delete_fix("moisturePhase");
+  modify->delete_fix("moistureExposed");
+}
+
+void FixMoisture::find_properties()
+{
+  fix_theta_ = static_cast<FixPropertyAtom*>(
+    modify->find_fix_property("moistureTheta", "property/atom", "scalar", 0, 0, style));
+  fix_dini_ = static_cast<FixPropertyAtom*>(
+    modify->find_fix_property("moistureDini", "property/atom", "scalar", 0, 0, style));
+  fix_phase_ = static_cast<FixPropertyAtom*>(
+    modify->find_fix_property("moisturePhase", "property/atom", "scalar", 0, 0, style));
+  fix_exposed_ = static_cast<FixPropertyAtom*>(
+    modify->find_fix_property("moistureExposed", "property/atom", "scalar", 0, 0, style));
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMoisture::init()
+{
+  find_properties();
+  PairGran *pair = force->pair ? dynamic_cast<PairGran*>(force->pair) : NULL;
+  if (!pair) error->all(FLERR, "Fix moisture needs pair_style gran (its contacts conduct water)");
+  state_offset_ = pair->contact_match("cohesion", "bond/linear")
+                ? static_cast<PairGranProxy*>(pair)->get_history_offset("bond_state") : -1;
+  if (swelling_ && keep_density_ && !atom->density_flag)
+    error->all(FLERR, "Fix moisture: density constant needs per-particle density "
+                      "(atom_style sphere or granular)");
+  if (swelling_) {
+    for (int f = 0; f < modify->nfix; f++)
+      if (!strcmp(modify->fix[f]->style, "swell/shrink"))
+        error->all(FLERR, "Fix moisture: 'swell' and fix swell/shrink would both set the "
+                          "radii; use one of them");
+  }
+}
+
+/* ghosts of theta and D_ini are not sent with the borders: send them after each build */
+void FixMoisture::setup_pre_force(int)
+{
+  fix_dini_->do_forward_comm();
+  fix_theta_->do_forward_comm();
+}
+
+void FixMoisture::pre_force(int)
+{
+  if (neighbor->ago == 0) setup_pre_force(0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMoisture::setup(int)
+{
+  if (update->dt != clock_dt_) reset_dt();
+  double *dini = fix_dini_->vector_atom;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && dini[i] <= 0.) dini[i] = 2.*atom->radius[i];
+  fix_dini_->do_forward_comm();
+
+  bath_phase_exposure_ = -1;
+  update_exposure(bath_.phase(water_clock()));
+  if (!(coordination_ > 0.)) {
+    // the mean coordination of the conducting network, measured once
+    coordination_ = 1.;
+    build_pairs();
+    bigint n_local = 0, n_group = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) n_local++;
+    MPI_Allreduce(&n_local, &n_group, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (conducting_pairs_ == 0 || n_group == 0)
+      error->all(FLERR, "Fix moisture: no conducting pairs (bonds or contacts) to measure the "
+                        "coordination number from; give 'coordination z'");
+    coordination_ = 2.*static_cast<double>(conducting_pairs_)/static_cast<double>(n_group);
+    if (comm->me == 0) {
+      char msg[256];
+      snprintf(msg, sizeof(msg), "Fix moisture %s: coordination %.6g measured (2 x " BIGINT_FORMAT
+               " conducting pairs / " BIGINT_FORMAT " particles); pair conductances use it\n",
+               id, coordination_, conducting_pairs_, n_group);
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
+  }
+  build_pairs();
+  last_limit_ = stable_limit();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixMoisture::water_clock() const
+{
+  return water_time(update->ntimestep);
+}
+
+double FixMoisture::water_time(bigint step) const
+{
+  return clock_time_ + static_cast<double>(step - clock_step_)*clock_dt_*time_scale_;
+}
+
+void FixMoisture::rebase_clock(bigint step)
+{
+  clock_time_ = water_time(step);
+  clock_step_ = step;
+  clock_dt_ = update->dt;
+}
+
+/* fix dt/reset changes dt at the end of a step: later steps use the new dt */
+void FixMoisture::reset_dt()
+{
+  rebase_clock(update->ntimestep);
+}
+
+double FixMoisture::volume(int i) const
+{
+  const double d = fix_dini_->vector_atom[i];
+  return particle_volume(0.5*(d > 0. ? d : 2.*atom->radius[i]), domain->dimension);
+}
+
+/* ----------------------------------------------------------------------
+   after the pair forces: this step's bond states and contacts conduct
+------------------------------------------------------------------------- */
+
+void FixMoisture::post_force(int)
+{
+  // a changed dt applies from this step on: the water interval is (t(step-1), t(step)]
+  if (update->dt != clock_dt_) rebase_clock(update->ntimestep - 1);
+  advance(update->dt*time_scale_);
+}
+
+void FixMoisture::advance(double dt_water)
+{
+  const double t_begin = water_clock() - dt_water;
+  const int phase = bath_.phase(t_begin);
+  if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
+    update_exposure(phase);
+
+  build_pairs();
+  const double limit = stable_limit();
+  last_limit_ = limit;
+  int n = forced_substeps_ ? forced_substeps_ : substeps_needed(dt_water, limit);
+  if (forced_substeps_ && dt_water/n > limit) {
+    char msg[512];
+    snprintf(msg, sizeof(msg), "Fix moisture: substeps = %d gives a water sub-step of %g s "
+             "(time_scale %g x dt %g s / %d), above the explicit stability limit %g s of this "
+             "packing at step " BIGINT_FORMAT "; allowed is substeps >= %d (or leave substeps "
+             "out: automatic)", forced_substeps_, dt_water/n, time_scale_, update->dt, n,
+             limit, update->ntimestep, substeps_needed(dt_water, limit));
+    error->all(FLERR, msg);
+  }
+  last_substeps_ = n;
+
+  const int nlocal = atom->nlocal;
+  const double *theta = fix_theta_->vector_atom;
+  theta_before_.assign(theta, theta + nlocal);
+  for (int k = 0; k < n; k++) substep(dt_water/n, phase);
+  fix_theta_->do_forward_comm();  // ghosts current for the bond law of the next step
+
+  // each particle's phase: swelling while its water content rises
+  theta = fix_theta_->vector_atom;
+  double *ph = fix_phase_->vector_atom;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    ph[i] = theta[i] > theta_before_[i] ? 1. : (theta[i] < theta_before_[i] ? 3. : 0.);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   conducting pairs of this step. A pair straddling two ranks is stored on
+   both (newton off); each rank updates only its own atom. It is counted
+   once, on the rank whose local atom has the larger ID.
+------------------------------------------------------------------------- */
+
+void FixMoisture::build_pairs()
+{
+  pair_i_.clear();
+  pair_j_.clear();
+  pair_c_.clear();
+  const int nlocal = atom->nlocal;
+  total_c_.assign(nlocal, 0.);
+  PairGran *pair = static_cast<PairGran*>(force->pair);
+  NeighList *list = pair->list;
+  NeighList *hlist = pair->listgranhistory;
+  const bool with_bonds = state_offset_ >= 0 && hlist && hlist->firstdouble;
+  const int dnum = pair->dnum();
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int *tag = atom->tag;
+  const int dim = domain->dimension;
+  bigint counted = 0;
+  if (list) {
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      if (!(mask[i] & groupbit)) continue;
+      const int *jlist = list->firstneigh[i];
+      const double *hist = with_bonds ? hlist->firstdouble[i] : NULL;
+      const double vi = volume(i);
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!(mask[j] & groupbit)) continue;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx*dx + dy*dy + dz*dz;
+        const double radsum = radius[i] + radius[j];
+        const bool intact = hist && hist[dnum*jj + state_offset_] == SlakingBond::BOND_INTACT;
+        if (!intact && rsq >= radsum*radsum) continue;
+        const double c = pair_conductance(diffusivity_, dim, vi, volume(j), coordination_,
+                                          std::sqrt(rsq));
+        pair_i_.push_back(i);
+        pair_j_.push_back(j);
+        pair_c_.push_back(c);
+        total_c_[i] += c;
+        if (j < nlocal) total_c_[j] += c;
+        if (j < nlocal || tag[i] > tag[j]) counted++;
+      }
+    }
+  }
+  MPI_Allreduce(&counted, &conducting_pairs_, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+}
+
+/* the smallest V_i/(sum_j C_ij + h A_i) over all ranks (moisture_kernel.h) */
+double FixMoisture::stable_limit()
+{
+  const int phase = bath_phase_exposure_;
+  const double *exposed = fix_exposed_->vector_atom;
+  double local = HUGE_VAL;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    double c = total_c_[i];
+    const double area = exposed_area(atom->radius[i], domain->dimension);
+    if (phase == BATH_IMMERSED && exposed[i] == EXPOSED_TO_WATER && h_wet_ > 0.) c += h_wet_*area;
+    if (phase == BATH_DRYING && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*area;
+    local = std::min(local, stable_substep(volume(i), c));
+  }
+  double global = HUGE_VAL;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
+  return global;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMoisture::substep(double dt_sub, int phase)
+{
+  const int nlocal = atom->nlocal;
+  double *theta = fix_theta_->vector_atom;
+  const double *exposed = fix_exposed_->vector_atom;
+  const int *mask = atom->mask;
+  const int dim = domain->dimension;
+  const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
+
+  if (saturate)
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && exposed[i] == EXPOSED_TO_WATER) {
+        inflow_ += water_fraction_*volume(i)*(1. - theta[i]);
+        theta[i] = 1.;
+      }
+  fix_theta_->do_forward_comm();
+  theta = fix_theta_->vector_atom;
+
+  flux_.assign(nlocal, 0.);
+  const size_t npairs = pair_c_.size();
+  for (size_t p = 0; p < npairs; p++) {
+    const int i = pair_i_[p], j = pair_j_[p];
+    const double q = pair_c_[p]*(theta[j] - theta[i]);
+    flux_[i] += q;
+    if (j < nlocal) flux_[j] -= q;
+  }
+  if ((phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING) {
+    const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
+    const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
+    const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && exposed[i] == want) {
+        const double q = surface_flux(h, exposed_area(atom->radius[i], dim), outside, theta[i]);
+        flux_[i] += q;
+        inflow_ += water_fraction_*dt_sub*q;
+      }
+  }
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) theta[i] += dt_sub*flux_[i]/volume(i);
+}
+
+/* ----------------------------------------------------------------------
+   Which particles the bath or the air reaches. Every rank marks the grid
+   cells its own particles occupy (cell centre within r + s/2 of a
+   particle centre, so touching particles close the gap between them);
+   MPI_Allreduce gives every rank the whole occupancy, and every rank runs
+   the same flood fill from the grid's border through free cells (below the
+   water level while immersed). A particle is exposed when a flooded cell
+   is face-adjacent to a cell it occupies. A crack that opens wider than
+   about two cells to the outside floods; a closed void does not. The
+   result does not depend on the number of ranks.
+------------------------------------------------------------------------- */
+
+void FixMoisture::update_exposure(int phase)
+{
+  bath_phase_exposure_ = phase;
+  exposure_step_ = update->ntimestep;
+  double *exposed = fix_exposed_->vector_atom;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) exposed[i] = NOT_EXPOSED;
+  if (phase != BATH_IMMERSED && phase != BATH_DRYING) return;
+
+  const int dim = domain->dimension;
+  const int up = dim - 1;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+
+  // the specimen's extent and the default spacing (half the mean diameter)
+  double local[7] = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, 0. };
+  double local_sum[2] = { 0., 0. };
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < 3; k++) {
+      local[k] = std::min(local[k], x[i][k] - radius[i]);
+      local[3+k] = std::min(local[3+k], -(x[i][k] + radius[i]));
+    }
+    local_sum[0] += 2.*radius[i];
+    local_sum[1] += 1.;
+  }
+  double box[7], sum[2];
+  MPI_Allreduce(local, box, 6, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(local_sum, sum, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (sum[1] == 0.) return;
+  const double s = grid_spacing_ > 0. ? grid_spacing_ : 0.5*sum[0]/sum[1];
+  const int margin = 2;
+  double origin[3];
+  int n[3] = { 1, 1, 1 };
+  double cells = 1.;
+  for (int k = 0; k < dim; k++) {
+    origin[k] = box[k] - margin*s;
+    const double extent = -box[3+k] - box[k];
+    n[k] = static_cast<int>(std::ceil(extent/s)) + 2*margin;
+    cells *= n[k];
+  }
+  if (dim == 2) origin[2] = 0.;
+  if (cells > MAX_GRID_CELLS) {
+    char msg[256];
+    snprintf(msg, sizeof(msg), "Fix moisture: grid = %g m makes %g exposure cells, allowed is "
+             "at most %g: give a larger grid", s, cells, MAX_GRID_CELLS);
+    error->all(FLERR, msg);
+  }
+  const int nx = n[0], ny = n[1], nz = n[2];
+  const long ncell = static_cast<long>(nx)*ny*nz;
+  auto cell_of = [&](int ix, int iy, int iz) { return (static_cast<long>(iz)*ny + iy)*nx + ix; };
+
+  // cells a particle occupies: centres within r + s/2 of its centre
+  std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
+  int lo[3], hi[3];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double reach = radius[i] + 0.5*s;
+    for (int k = 0; k < 3; k++) {
+      if (k >= dim) { lo[k] = hi[k] = 0; continue; }
+      lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));
+      hi[k] = std::min(n[k] - 1, static_cast<int>(std::floor((x[i][k] + reach - origin[k])/s)));
+    }
+    for (int iz = lo[2]; iz <= hi[2]; iz++)
+      for (int iy = lo[1]; iy <= hi[1]; iy++)
+        for (int ix = lo[0]; ix <= hi[0]; ix++) {
+          const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
+          const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
+          const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
+          if (cx*cx + cy*cy + cz*cz <= reach*reach) mine[cell_of(ix, iy, iz)] = 1;
+        }
+  }
+  MPI_Allreduce(mine.data(), occupied.data(), static_cast<int>(ncell), MPI_UNSIGNED_CHAR,
+                MPI_MAX, world);
+
+  // flood fill from the border through free cells (the bath: below the level)
+  const bool immersed = phase == BATH_IMMERSED;
+  auto floodable = [&](int ix, int iy, int iz) {
+    if (occupied[cell_of(ix, iy, iz)]) return false;
+    if (!(immersed && have_level_)) return true;
+    const int iu = up == 1 ? iy : iz;
+    return origin[up] + (iu + 0.5)*s <= level_;
+  };
+  std::vector<unsigned char> flooded(ncell, 0);
+  std::deque<long> queue;
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++)
+      for (int ix = 0; ix < nx; ix++) {
+        const bool border = ix == 0 || iy == 0 || ix == nx-1 || iy == ny-1 ||
+                            (dim == 3 && (iz == 0 || iz == nz-1));
+        if (border && floodable(ix, iy, iz)) {
+          flooded[cell_of(ix, iy, iz)] = 1;
+          queue.push_back(cell_of(ix, iy, iz));
+        }
+      }
+  const int step[3] = { 1, nx, nx*ny };
+  while (!queue.empty()) {
+    const long c = queue.front();
+    queue.pop_front();
+    const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c/nx) % ny);
+    const int iz = static_cast<int>(c/(static_cast<long>(nx)*ny));
+    const int idx[3] = { ix, iy, iz };
+    for (int k = 0; k < dim; k++)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const int nk = idx[k] + sgn;
+        if (nk < 0 || nk >= n[k]) continue;
+        const long nc = c + sgn*step[k];
+        if (flooded[nc]) continue;
+        int m[3] = { ix, iy, iz };
+        m[k] = nk;
+        if (!floodable(m[0], m[1], m[2])) continue;
+        flooded[nc] = 1;
+        queue.push_back(nc);
+      }
+  }
+
+  // exposed: a flooded cell face-adjacent to a cell the particle occupies
+  const double code = immersed ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double reach = radius[i] + 0.5*s;
+    for (int k = 0; k < 3; k++) {
+      if (k >= dim) { lo[k] = hi[k] = 0; continue; }
+      lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));
+      hi[k] = std::min(n[k] - 1, static_cast<int>(std::floor((x[i][k] + reach - origin[k])/s)));
+    }
+    bool hit = false;
+    for (int iz = lo[2]; iz <= hi[2] && !hit; iz++)
+      for (int iy = lo[1]; iy <= hi[1] && !hit; iy++)
+        for (int ix = lo[0]; ix <= hi[0] && !hit; ix++) {
+          const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
+          const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
+          const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
+          if (cx*cx + cy*cy + cz*cz > reach*reach) continue;
+          const long c = cell_of(ix, iy, iz);
+          const int idx[3] = { ix, iy, iz };
+          for (int k = 0; k < dim && !hit; k++)
+            for (int sgn = -1; sgn <= 1 && !hit; sgn += 2) {
+              const int nk = idx[k] + sgn;
+              if (nk >= 0 && nk < n[k] && flooded[c + sgn*step[k]]) hit = true;
+            }
+        }
+    if (hit) exposed[i] = code;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   swelling: D = D_ini (1 + eps(theta)), before the re-neighbour check and
+   the forward communication, so ghosts and this step's contacts see it
+------------------------------------------------------------------------- */
+
+void FixMoisture::post_integrate()
+{
+  apply_swelling();
+}
+
+void FixMoisture::apply_swelling()
+{
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  double *density = atom->density_flag ? atom->density : NULL;
+  double **x = atom->x;
+  const double *dini = fix_dini_->vector_atom;
+  const double *theta = fix_theta_->vector_atom;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  // a pair's gap closes by at most both displacements plus cdf times both
+  // growths since the last build: keep each particle's share <= skin/2
+  const double cdf = neighbor->contactDistanceFactor;
+  const double half_skin = 0.5*neighbor->skin;
+  const bool check = nlocal <= nmax_build_;
+  int exceeded = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || dini[i] <= 0.) continue;
+    const double r = 0.5*dini[i]*swelling_law_.relative_diameter(theta[i]);
+    if (r == radius[i]) continue;
+    const double vol = particle_volume(r, dim);
+    radius[i] = r;
+    if (keep_density_) rmass[i] = density[i]*vol;
+    else if (density) density[i] = rmass[i]/vol;
+    if (check) {
+      const double room = half_skin - cdf*std::max(0., r - r_build_[i]);
+      const double dx = x[i][0] - x_build_[i][0];
+      const double dy = x[i][1] - x_build_[i][1];
+      const double dz = x[i][2] - x_build_[i][2];
+      if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
+    }
+  }
+  int exceeded_all = 0;
+  MPI_Allreduce(&exceeded, &exceeded_all, 1, MPI_INT, MPI_MAX, world);
+  if (exceeded_all) next_reneighbor = update->ntimestep;
+}
+
+void FixMoisture::setup_pre_neighbor()
+{
+  store_build_state();
+}
+
+void FixMoisture::pre_neighbor()
+{
+  store_build_state();
+}
+
+void FixMoisture::store_build_state()
+{
+  const int nlocal = atom->nlocal;
+  if (nlocal > nmax_build_) {
+    nmax_build_ = atom->nmax;
+    memory->destroy(x_build_);
+    memory->destroy(r_build_);
+    memory->create(x_build_, nmax_build_, 3, "moisture:x_build");
+    memory->create(r_build_, nmax_build_, "moisture:r_build");
+  }
+  for (int i = 0; i < nlocal; i++) {
+    for (int k = 0; k < 3; k++) x_build_[i][k] = atom->x[i][k];
+    r_build_[i] = atom->radius[i];
+  }
+}
+
+/* the largest radius swelling can reach: sizes the neighbour cutoff and bins */
+double FixMoisture::max_rad(int type)
+{
+  if (!swelling_ || !fix_dini_) return 0.;
+  const double half_fmax = 0.5*swelling_law_.max_relative_diameter();
+  const double *dini = fix_dini_->vector_atom;
+  double rmax = 0.;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && atom->type[i] == type)
+      rmax = std::max(rmax, half_fmax*dini[i]);
+  return rmax;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixMoisture::compute_vector(int n)
+{
+  if (!fix_theta_) return 0.;
+  const double *theta = fix_theta_->vector_atom;
+  const double *exposed = fix_exposed_->vector_atom;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  if (n == OUT_MEAN || n == OUT_WATER_VOLUME || n == OUT_EXPOSED) {
+    double local[3] = { 0., 0., 0. }, global[3];
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        local[0] += theta[i];
+        local[1] += 1.;
+        if (n == OUT_WATER_VOLUME) local[2] += water_fraction_*theta[i]*volume(i);
+        if (n == OUT_EXPOSED && exposed[i] != NOT_EXPOSED) local[2] += 1.;
+      }
+    MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
+    if (n == OUT_MEAN) return global[1] > 0. ? global[0]/global[1] : 0.;
+    return global[2];
+  }
+  if (n == OUT_MIN || n == OUT_MAX) {
+    double local = HUGE_VAL, global;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) local = std::min(local, n == OUT_MIN ? theta[i] : -theta[i]);
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (global == HUGE_VAL) return 0.;
+    return n == OUT_MIN ? global : -global;
+  }
+  if (n == OUT_INFLOW) {
+    double global = 0.;
+    MPI_Allreduce(&inflow_, &global, 1, MPI_DOUBLE, MPI_SUM, world);
+    return global + inflow_restart_;
+  }
+  switch (n) {
+    case OUT_SUBSTEPS: return last_substeps_;
+    case OUT_WATER_TIME: return water_clock();
+    case OUT_BATH_PHASE: return bath_.phase(water_clock());
+    case OUT_LIMIT: return last_limit_;
+    case OUT_PAIRS: return static_cast<double>(conducting_pairs_);
+    case OUT_COORDINATION: return coordination_;
+  }
+  return 0.;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMoisture::write_restart(FILE *fp)
+{
+  double inflow_all = 0.;
+  MPI_Allreduce(&inflow_, &inflow_all, 1, MPI_DOUBLE, MPI_SUM, world);
+  double list[6];
+  list[0] = RESTART_VERSION;
+  list[1] = water_clock();
+  list[2] = static_cast<double>(update->ntimestep);
+  list[3] = clock_dt_;
+  list[4] = coordination_;
+  list[5] = inflow_all + inflow_restart_;
+  if (comm->me == 0) {
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 6, fp);
+  }
+}
+
+void FixMoisture::restart(char *buf)
+{
+  const double *list = reinterpret_cast<double*>(buf);
+  if (static_cast<int>(list[0]) != RESTART_VERSION)
+    error->all(FLERR, "Fix moisture: restart file holds an unknown version of its state");
+  clock_time_ = list[1];
+  clock_step_ = static_cast<bigint>(list[2]);
+  clock_dt_ = list[3];
+  // the coordination the run started with, unless the script gives one
+  if (!(coordination_ > 0.)) coordination_ = list[4];
+  inflow_restart_ = list[5];
+}

@@ -1,0 +1,118 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    fix moisture: water content theta per particle, diffusing through
+    bonded and touching pairs, entering and leaving through the exposed
+    surface in a wet-dry bath schedule, swelling the particles. Physics:
+    moisture_kernel.h. Documentation: docs/fix_moisture.txt
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+
+FixStyle(moisture,FixMoisture)
+
+#else
+
+#ifndef LMP_FIX_MOISTURE_H
+#define LMP_FIX_MOISTURE_H
+
+#include "fix.h"
+#include "moisture_kernel.h"
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixMoisture : public Fix {
+ public:
+  FixMoisture(class LAMMPS *, int, char **);
+  ~FixMoisture();
+  int setmask();
+  void post_create();
+  void pre_delete(bool unfixflag);
+  void init();
+  void setup_pre_force(int);
+  void setup(int);
+  void setup_pre_neighbor();
+  void pre_neighbor();
+  void post_integrate();
+  void pre_force(int);
+  void post_force(int);
+  void reset_dt();
+  double compute_vector(int);
+  double max_rad(int type);
+  void write_restart(FILE *);
+  void restart(char *);
+
+ private:
+  void parse_args(int narg, char **arg);
+  double number_arg(const char *keyword, const char *value, double lo, double hi,
+                    const char *range);
+  int integer_arg(const char *keyword, const char *value, int lo);
+  void read_swelling_table(const char *filename);
+  void create_property(class FixPropertyAtom *&fix, const char *name, bool restart,
+                       bool ghost, double value);
+  void find_properties();
+
+  double water_clock() const;
+  double water_time(bigint step) const;
+  void rebase_clock(bigint step);
+  void advance(double dt_water);
+  void build_pairs();
+  double stable_limit();
+  void substep(double dt_sub, int phase);
+  void update_exposure(int phase);
+  void apply_swelling();
+  void store_build_state();
+  double volume(int i) const;
+
+  // physics
+  double diffusivity_;        // D, m^2/s
+  double time_scale_;         // water seconds per mechanical second
+  double coordination_;       // z of the conductance; <= 0: measured at the first setup
+  double theta_init_;
+  double water_fraction_;     // saturated water volume per particle volume
+  int forced_substeps_;       // 0: automatic
+  SlakingMoisture::BathSchedule bath_;
+  double h_wet_;              // <= 0: exposed particles saturate (theta = 1)
+  double h_dry_;
+  double theta_air_;
+  bool have_level_;
+  double level_;              // water level along the up axis (y in 2D, z in 3D)
+  double grid_spacing_;       // <= 0: half the mean diameter
+  int exposure_every_;
+  bool swelling_;
+  SlakingMoisture::SwellingLaw swelling_law_;
+  bool keep_density_;
+
+  // per-atom state (fix property/atom: migrates, restarts)
+  class FixPropertyAtom *fix_theta_, *fix_dini_, *fix_phase_, *fix_exposed_;
+
+  // water clock, kept like fix swell/shrink's: water time at clock_step_
+  double clock_time_;
+  bigint clock_step_;
+  double clock_dt_;
+  double inflow_;             // water volume that entered through the surface (local)
+  double inflow_restart_;     // global value carried across a restart
+
+  // conducting pairs of this step: local i, j (local or ghost), conductance
+  std::vector<int> pair_i_, pair_j_;
+  std::vector<double> pair_c_;
+  std::vector<double> total_c_, flux_, theta_before_;
+  int last_substeps_;
+  double last_limit_;
+  bigint conducting_pairs_;
+  int bath_phase_exposure_;   // phase the exposure was computed for
+  bigint exposure_step_;
+  int state_offset_;          // bond_state history slot of bond/linear, -1 without bonds
+
+  // neighbour safety while swelling (as fix swell/shrink)
+  double **x_build_;
+  double *r_build_;
+  int nmax_build_;
+};
+
+}
+
+#endif
+#endif
