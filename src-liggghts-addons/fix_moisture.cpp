@@ -225,10 +225,7 @@ int FixMoisture::setmask()
   int mask = 0;
   mask |= PRE_FORCE;
   mask |= POST_FORCE;
-  if (swelling_) {
-    mask |= POST_INTEGRATE;
-    mask |= PRE_NEIGHBOR;
-  }
+  if (swelling_) mask |= PRE_NEIGHBOR;
   return mask;
 }
 
@@ -257,7 +254,7 @@ void FixMoisture::post_create()
                                                  0, 0, style, false) != NULL;
   create_property(fix_theta_, "moistureTheta", true, true, 0.);
   create_property(fix_dini_, "moistureDini", true, true, 0.);
-  create_property(fix_phase_, "moisturePhase", true, false, 0.);
+  create_property(fix_phase_, "moisturePhase", true, true, 0.);
   create_property(fix_exposed_, "moistureExposed", false, false, 0.);
   if (recent_restart || existed) return;
   double *theta = fix_theta_->vector_atom;
@@ -310,11 +307,12 @@ void FixMoisture::init()
   }
 }
 
-/* ghosts of theta and D_ini are not sent with the borders: send them after each build */
+/* ghosts of the properties are not sent with the borders: send them after each build */
 void FixMoisture::setup_pre_force(int)
 {
   fix_dini_->do_forward_comm();
   fix_theta_->do_forward_comm();
+  fix_phase_->do_forward_comm();
 }
 
 void FixMoisture::pre_force(int)
@@ -357,6 +355,7 @@ void FixMoisture::setup(int)
   }
   build_pairs();
   last_limit_ = stable_limit();
+  if (swelling_) apply_swelling();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -427,7 +426,6 @@ void FixMoisture::advance(double dt_water)
   const double *theta = fix_theta_->vector_atom;
   theta_before_.assign(theta, theta + nlocal);
   for (int k = 0; k < n; k++) substep(dt_water/n, phase);
-  fix_theta_->do_forward_comm();  // ghosts current for the bond law of the next step
 
   // each particle's phase: swelling while its water content rises
   theta = fix_theta_->vector_atom;
@@ -436,6 +434,10 @@ void FixMoisture::advance(double dt_water)
     if (!(atom->mask[i] & groupbit)) continue;
     ph[i] = theta[i] > theta_before_[i] ? 1. : (theta[i] < theta_before_[i] ? 3. : 0.);
   }
+  // ghosts current for the bond law of the next step
+  fix_theta_->do_forward_comm();
+  fix_phase_->do_forward_comm();
+  if (swelling_) apply_swelling();
 }
 
 /* ----------------------------------------------------------------------
@@ -713,14 +715,11 @@ void FixMoisture::update_exposure(int phase)
 }
 
 /* ----------------------------------------------------------------------
-   swelling: D = D_ini (1 + eps(theta)), before the re-neighbour check and
-   the forward communication, so ghosts and this step's contacts see it
+   swelling: D = D_ini (1 + eps(theta)) right after theta changes, so the
+   radii in a dump follow the theta in it exactly; the next step's forward
+   communication sends them to the ghosts before its re-neighbour check
+   and pair forces
 ------------------------------------------------------------------------- */
-
-void FixMoisture::post_integrate()
-{
-  apply_swelling();
-}
 
 void FixMoisture::apply_swelling()
 {
@@ -757,7 +756,7 @@ void FixMoisture::apply_swelling()
   }
   int exceeded_all = 0;
   MPI_Allreduce(&exceeded, &exceeded_all, 1, MPI_INT, MPI_MAX, world);
-  if (exceeded_all) next_reneighbor = update->ntimestep;
+  if (exceeded_all) next_reneighbor = update->ntimestep + 1;
 }
 
 void FixMoisture::setup_pre_neighbor()

@@ -35,7 +35,6 @@ class FixMoisture : public Fix {
   void setup(int);
   void setup_pre_neighbor();
   void pre_neighbor();
-  void post_integrate();
   void pre_force(int);
   void post_force(int);
   void reset_dt();

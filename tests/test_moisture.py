@@ -1,0 +1,344 @@
+"""fix moisture: water diffusing through a bonded particle network against analytic
+solutions (1D erfc front, uptake of a 2D disk and a 3D sphere), conservation, MPI and
+restart exactness, exposure through an opening crack versus a sealed void, swelling
+from water content, and bad input."""
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import special
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
+from liggghts_io import read_dump_tables  # noqa: E402
+
+import moisture_scenes as ms  # noqa: E402
+
+DIFF = 1e-9          # m^2/s
+ROW = ms.A * math.sqrt(3) / 2
+
+
+def frames_of(run):
+    return read_dump_tables(run.workdir / "dump.moist")
+
+
+# columns of ms.DUMP
+ID, X, Y, Z, RAD, THETA, EXPOSED, PHASE = range(8)
+
+
+# ------------------------------------------------------------------ 1D bar, erfc
+
+def bar_script(nx=120, ny=8, steps=640, water_dt=100.0, dump_every=None, extra_fix="",
+               dump_steps=(90, 250, 640)):
+    """A bonded hexagonal bar, periodic across (no side walls: a 1D problem), closed,
+    theta = 1 left of the middle and 0 right of it."""
+    pts = ms.hex_positions(nx, ny)
+    lo, hi = ms.box_of(pts)
+    lo[1], hi[1] = -ROW / 2, (ny - 0.5) * ROW
+    x0 = (nx / 2 - 0.25) * ms.A
+    script = ms.bonded(2, pts, lo, hi, boundary="f p p")
+    script += (f"fix m all moisture D {DIFF} time_scale {water_dt / 1e-6!r} coordination 6 "
+               f"{extra_fix}\nrun 0\n"
+               f"region left block INF {x0!r} INF INF INF INF units box\n"
+               "set region left property/atom moistureTheta 1.0\n" + ms.MOIST_THERMO
+               + "thermo 10\n")
+    script += ms.DUMP.format(every=dump_every or 10)
+    script += f"run {steps}\n"
+    return script, x0
+
+
+def front_position(x, theta, level):
+    """Where the column-averaged profile crosses `level` (linear interpolation)."""
+    xs = np.unique(np.round(x / (ms.A / 2)).astype(int))
+    cols = np.array([theta[np.round(x / (ms.A / 2)).astype(int) == k].mean() for k in xs])
+    xc = xs * ms.A / 2
+    k = np.where((cols[:-1] >= level) & (cols[1:] < level))[0][-1]
+    return xc[k] + (cols[k] - level) / (cols[k] - cols[k + 1]) * (xc[k + 1] - xc[k])
+
+
+def test_bar_front_follows_erfc_at_three_times(run_liggghts):
+    script, x0 = bar_script()
+    run = run_liggghts(script)
+    frames = frames_of(run)
+    th = run.last_thermo()
+    assert np.all(th["m[6]"][1:] == 1)            # 100 s per step, limit ~250 s: 1 sub-step
+    assert th["m[10]"][-1] == pytest.approx(ms.A ** 2 / (4 * DIFF), rel=1e-9)  # r^2/(2 d D)
+    for step in (90, 250, 640):
+        t = step * 100.0
+        rows = frames[step]
+        x, theta = rows[:, X], rows[:, THETA]
+        for level in (0.25, 0.1):
+            expect = 2 * math.sqrt(DIFF * t) * special.erfcinv(2 * level)
+            got = front_position(x, theta, level) - x0
+            assert got == pytest.approx(expect, rel=0.05), (step, level, got, expect)
+        # and the whole profile
+        assert np.max(np.abs(theta - ms.erfc_step(x - x0, DIFF, t))) < 0.03
+
+
+# ------------------------------------------------------------------ disk and sphere uptake
+
+def disk_mean_uptake(tau, rho_over_r, terms=400):
+    """Mean theta over r < rho of a disk of radius R saturated on r = R."""
+    a = special.jn_zeros(0, terms)
+    q = rho_over_r
+    return 1 - np.sum(4 * special.j1(a * q) / (a ** 2 * special.j1(a) * q) * np.exp(-a ** 2 * tau))
+
+
+def sphere_mean_uptake(tau, rho_over_r, terms=400):
+    """Mean theta over r < rho of a sphere of radius R saturated on r = R."""
+    n = np.arange(1, terms + 1)
+    k = n * math.pi
+    q = rho_over_r
+    integral = (np.sin(k * q) / k ** 2 - q * np.cos(k * q) / k)  # int_0^q s sin(k s) ds
+    return 1 + 3 / q ** 3 * (2 / math.pi) * np.sum((-1.0) ** n / n * np.exp(-k ** 2 * tau)
+                                                    * integral)
+
+
+def uptake_case(run_liggghts, dim, radius_cells, steps, water_dt):
+    if dim == 2:
+        pts = ms.hex_positions(2 * radius_cells + 3, int(2.4 * radius_cells) + 3)
+        cell = ROW * ms.A
+    else:
+        pts = ms.cubic_positions(2 * radius_cells + 3)
+        cell = ms.A ** 3
+    centre = pts.mean(axis=0)
+    if dim == 2:
+        centre[2] = 0.0
+    r = np.linalg.norm(pts - centre, axis=1)
+    pts = pts[r <= (radius_cells + 0.01) * ms.A]
+    lo, hi = ms.box_of(pts)
+    script = ms.bonded(dim, pts, lo, hi)
+    script += (f"fix m all moisture D {DIFF} time_scale {water_dt / 1e-6!r} "
+               f"coordination 6 immerse 1e9 cycles 1\n" + ms.MOIST_THERMO + "thermo 10\n"
+               + ms.DUMP.format(every=10) + f"run {max(steps)}\n")
+    run = run_liggghts(script)
+    frames = frames_of(run)
+    first = frames[10]
+    exposed = first[:, EXPOSED] == 1
+    dist = np.linalg.norm(first[:, X:Z + 1] - centre, axis=1)
+    R = dist[exposed].mean()
+    n_int = np.count_nonzero(~exposed)
+    rho = ((n_int * cell / math.pi) ** 0.5 if dim == 2
+           else (3 * n_int * cell / (4 * math.pi)) ** (1 / 3))
+    mean_uptake = disk_mean_uptake if dim == 2 else sphere_mean_uptake
+    for step in steps:
+        rows = frames[step]
+        assert np.array_equal(rows[:, EXPOSED] == 1, exposed)
+        tau = DIFF * step * water_dt / R ** 2
+        got = rows[~exposed, THETA].mean()
+        expect = mean_uptake(tau, rho / R)
+        print(dim, step, tau, got, expect)
+        assert got == pytest.approx(expect, rel=0.05), (dim, step, tau, got, expect)
+    assert np.all(frames[max(steps)][exposed, THETA] == 1.0)
+    th = run.last_thermo()
+    # the water that entered is the water the specimen holds
+    assert th["m[9]"][-1] == pytest.approx(th["m[4]"][-1], rel=1e-12)
+    return run
+
+
+def steps_at(taus, radius, water_dt):
+    return [int(round(t * radius ** 2 / DIFF / water_dt / 10)) * 10 for t in taus]
+
+
+def test_disk_uptake_matches_series(run_liggghts):
+    # R ~ 12 particles; tau = D t/R^2 about 0.02, 0.06, 0.15 (uptake ~ 0.3, 0.5, 0.8)
+    uptake_case(run_liggghts, 2, 12, steps_at((0.02, 0.06, 0.15), 12 * ms.A, 100.0), 100.0)
+
+
+def test_sphere_uptake_matches_series(run_liggghts):
+    # R ~ 6 particles (~900 spheres); limit r^2/(6 D) ~ 166 s
+    uptake_case(run_liggghts, 3, 6, steps_at((0.01, 0.04, 0.1), 6 * ms.A, 100.0), 100.0)
+
+
+# ------------------------------------------------------------------ a moving, breaking packing
+
+def moving_block_script(steps=600, restart_at=None, read_restart=None, extra_fix=""):
+    """A bonded hexagonal block with theta varying in space, shaken by velocities that
+    break some bonds; closed (no bath). With 2 ranks the cut runs through the block."""
+    pts = ms.hex_positions(20, 22)
+    lo, hi = ms.box_of(pts)
+    fix = (f"fix m all moisture D {DIFF} time_scale 5e7 coordination 6 {extra_fix}\n")
+    if read_restart:
+        script = ("units si\natom_style sphere\natom_modify map array\nnewton off\n"
+                  "communicate single vel yes\nprocessors * 1 1\n"
+                  f"read_restart {read_restart}\nneighbor 2e-4 bin\nneigh_modify delay 0\n"
+                  + ms.bs.properties(t_mu=0.5, c_mu=0.5) + ms.bs.pair_style()
+                  + "timestep 1e-6\n" + fix)
+    else:
+        script = ("processors * 1 1\n"
+                  + ms.bonded(2, pts, lo, hi, t_mu=0.5, c_mu=0.5) + fix + "run 0\n"
+                  "variable th0 atom 0.5+0.45*sin(2100*x+1700*y)\n"
+                  "set group all property/atom moistureTheta v_th0\n"
+                  "variable vxr atom 0.02*sin(7919*x+104729*y)\n"
+                  "variable vyr atom 0.02*sin(15485863*x+32452843*y+3)\n"
+                  "velocity all set v_vxr v_vyr 0\n")
+    script += ("fix integr all nve/sphere\nfix e2d all enforce2d\n"
+               "compute bs all bond/stats\n" + ms.MOIST_THERMO.replace(
+                   "f_m[12]", "f_m[12] c_bs[1] c_bs[2] c_bs[3]") + "thermo 50\n"
+               + ms.DUMP.format(every=100))
+    if restart_at:
+        script += f"run {restart_at}\nwrite_restart state.restart\nrun {steps - restart_at}\n"
+    else:
+        script += f"run {steps}\n"
+    return script
+
+
+def test_closed_system_conserves_water(run_liggghts):
+    run = run_liggghts(moving_block_script())
+    th = run.last_thermo()
+    water = th["m[4]"]
+    assert np.max(np.abs(water / water[0] - 1)) < 1e-12
+    assert th["bs[2]"][-1] + th["bs[3]"][-1] > 0       # bonds broke
+    assert th["m[2]"][-1] > th["m[2]"][0] and th["m[3]"][-1] < th["m[3]"][0]  # it diffused
+    assert th["m[9]"][-1] == 0.0                             # nothing entered or left
+
+
+def test_two_ranks_equal_serial(run_liggghts):
+    serial = frames_of(run_liggghts(moving_block_script(), subdir="serial"))
+    par = frames_of(run_liggghts(moving_block_script(), subdir="par", nprocs=2))
+    for step in (300, 600):
+        assert np.max(np.abs(par[step][:, THETA] - serial[step][:, THETA])) < 1e-10
+
+
+def test_restart_mid_diffusion_continues(run_liggghts):
+    full = run_liggghts(moving_block_script(restart_at=300), subdir="full")
+    cont = run_liggghts(moving_block_script(steps=300, read_restart=full.workdir / "state.restart"),
+                        subdir="cont")
+    assert "Resetting per-atom state of Fix moistureTheta" in cont.output
+    a = frames_of(full)[600]
+    b = frames_of(cont)[600]
+    assert np.max(np.abs(a[:, THETA] - b[:, THETA])) < 1e-12
+    assert np.max(np.abs(a[:, PHASE] - b[:, PHASE])) == 0
+    # the water clock went on
+    assert cont.last_thermo()["m[7]"][-1] == pytest.approx(600 * 1e-6 * 5e7, rel=1e-12)
+
+
+# ------------------------------------------------------------------ exposure
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_opening_crack_wets_its_faces_sealed_void_stays_dry(run_liggghts, nprocs):
+    """A block with a sealed void (particles removed around a point) and a plane where
+    the right part is pushed away between two runs: the crack opens to the outside."""
+    pts = ms.hex_positions(28, 24)
+    void_centre = np.array([7 * ms.A, 12 * ROW, 0])
+    pts = pts[np.linalg.norm(pts - void_centre, axis=1) > 2.2 * ms.A]
+    lo, hi = ms.box_of(pts, margin=8 * ms.D_P)
+    x_cut = 17.75 * ms.A
+    # unbonded: contacts conduct while they overlap; almost no diffusion (1 s per step)
+    script = (f"processors {nprocs} 1 1\n" + ms.header(2, lo, hi) + ms.atoms(pts)
+              + "neighbor 2e-4 bin\nneigh_modify delay 0\n" + ms.bs.properties()
+              + ms.bs.pair_style() + "timestep 1e-6\n"
+              f"region right block {x_cut!r} INF INF INF INF INF units box\n"
+              "group right region right\n"
+              f"fix m all moisture D {DIFF} time_scale 1e6 coordination 6 immerse 1e9 "
+              "cycles 1 exposure_every 1\n" + ms.MOIST_THERMO + "thermo 1\n"
+              + ms.DUMP.format(every=5) + "run 5\n"
+              f"displace_atoms right move {3 * ms.A!r} 0 0 units box\nrun 5\n")
+    run = run_liggghts(script, nprocs=nprocs)
+    frames = frames_of(run)
+    before, after = frames[5], frames[10]
+    x, y = before[:, X], before[:, Y]
+    near_void = np.linalg.norm(before[:, X:Z + 1] - void_centre, axis=1) < 3.3 * ms.A
+    crack_face = (np.abs(x - x_cut) < 0.8 * ms.A)
+    inside = (y > 2 * ROW) & (y < 21 * ROW)   # not on the outer top or bottom face
+    assert near_void.sum() >= 12 and (crack_face & inside).sum() >= 30
+    # sealed void: never exposed, stays dry in both runs
+    for rows in (before, after):
+        assert np.all(rows[near_void, EXPOSED] == 0)
+        assert np.all(rows[near_void, THETA] < 0.05)
+    # closed crack: its faces are interior; opened: exposed and saturated
+    assert np.all(before[crack_face & inside, EXPOSED] == 0)
+    assert np.all(before[crack_face & inside, THETA] < 0.05)
+    assert np.all(after[crack_face & inside, EXPOSED] == 1)
+    assert np.all(after[crack_face & inside, THETA] == 1.0)
+    # the outer surface is exposed throughout
+    outer = (x == x.min()) | (y == y.min()) | (y == y.max())
+    assert np.all(before[outer, EXPOSED] == 1)
+
+
+def test_water_level_wets_only_below_it(run_liggghts):
+    pts = ms.hex_positions(16, 16)
+    lo, hi = ms.box_of(pts)
+    level = 7.6 * ROW
+    script = (ms.bonded(2, pts, lo, hi) + f"fix m all moisture D {DIFF} time_scale 1e6 "
+              f"coordination 6 immerse 1e9 cycles 1 level {level!r}\n" + ms.MOIST_THERMO
+              + "thermo 1\n" + ms.DUMP.format(every=2) + "run 2\n")
+    rows = frames_of(run_liggghts(script))[2]
+    wet = rows[:, EXPOSED] == 1
+    assert wet.sum() > 10
+    assert np.all(rows[wet, Y] < level + ms.A) and np.all(rows[rows[:, Y] > level + ms.A, THETA] < 0.05)
+
+
+# ------------------------------------------------------------------ wet-dry schedule
+
+def test_immersion_then_drying_with_transfer(run_liggghts):
+    """A bar wetted through its surface by a transfer flux, then dried to theta_air: the
+    water that entered minus what left is what the bar holds; phases per particle."""
+    pts = ms.hex_positions(12, 6)
+    lo, hi = ms.box_of(pts)
+    script = (ms.bonded(2, pts, lo, hi) + f"fix m all moisture D {DIFF} time_scale 1e8 "
+              "coordination 6 immerse 20000 dry 20000 cycles 1 h_wet 2e-8 h_dry 1e-8 "
+              "theta_air 0.1\n" + ms.MOIST_THERMO + "thermo 10\n" + ms.DUMP.format(every=10)
+              + "run 450\n")
+    run = run_liggghts(script)
+    th = run.last_thermo()
+    frames = frames_of(run)
+    step = th["Step"]
+    assert np.all(th["m[8]"][step <= 190] == 1) and np.all(th["m[8]"][(step >= 210) & (step <= 390)] == 3)
+    assert th["m[8]"][-1] == 5
+    assert th["m[9]"] == pytest.approx(th["m[4]"], rel=1e-12, abs=1e-20)
+    assert th["m[3]"][np.argmin(np.abs(step - 200))] > 0.3          # wetted
+    assert th["m[1]"][-1] < th["m[1]"][np.argmin(np.abs(step - 200))]  # dried
+    assert th["m[2]"][-1] >= 0.1 - 1e-12                            # never below the air
+    # per particle: all gain water while immersed; the dried surface loses it
+    assert np.all(frames[100][:, PHASE] == 1)
+    surface = frames[300][:, EXPOSED] == 2
+    assert surface.sum() >= 20 and np.all(frames[300][surface, PHASE] == 3)
+
+
+# ------------------------------------------------------------------ swelling
+
+@pytest.mark.parametrize("law", ["swell 0.1", "swell_table table.txt"])
+def test_diameters_follow_swelling_law_of_theta(run_liggghts, law):
+    script, x0 = bar_script(nx=40, ny=4, steps=200, extra_fix=law, dump_steps=())
+    run = run_liggghts(script, files={"table.txt": "# theta strain\n0 0\n0.3 0.01\n1 0.1\n"})
+    frames = frames_of(run)
+    for step in (0, 100, 200):
+        rows = frames[step]
+        theta = rows[:, THETA]
+        if law.startswith("swell "):
+            expect = ms.D_P * (1 + 0.1 * theta)
+        else:
+            expect = ms.D_P * (1 + np.interp(theta, [0, 0.3, 1], [0, 0.01, 0.1]))
+        assert np.max(np.abs(2 * rows[:, RAD] / expect - 1)) < 1e-12
+    rows = frames[200]
+    # each particle's phase: swelling where its water rises, shrinking where it falls
+    assert np.all(rows[rows[:, X] > x0 + 2 * ms.A, PHASE] == 1)
+    assert np.all(rows[rows[:, X] < x0 - 2 * ms.A, PHASE] == 3)
+
+
+# ------------------------------------------------------------------ bad input
+
+@pytest.mark.parametrize("args,words", [
+    ("D 0", ["D = 0", "> 0"]),
+    ("D -1e-9", ["D = -1e-9", "> 0"]),
+    ("D 1e-9 theta_init 1.5", ["theta_init = 1.5", "0 <= theta <= 1"]),
+    ("D 1e-9 theta_air -0.1", ["theta_air = -0.1", "0 <= theta <= 1"]),
+    ("D 1e-9 swell_table bad.txt", ["swell_table = bad.txt", "not monotone"]),
+    ("D 1e-9 immerse 10 dry 10 cycles 1", ["h_dry", "> 0"]),
+    ("D 1e-9 time_scale 1e9 coordination 6 substeps 1", ["substeps = 1", "stability limit",
+                                                         "substeps >= 5"]),
+    ("time_scale 2", ["missing keyword D"]),
+    ("D 1e-9 wet 2", ["unknown keyword 'wet'"]),
+])
+def test_bad_input_is_an_error_naming_keyword_value_and_range(run_liggghts, args, words):
+    pts = ms.hex_positions(6, 4)
+    lo, hi = ms.box_of(pts)
+    script = ms.bonded(2, pts, lo, hi) + f"fix m all moisture {args}\nrun 2\n"
+    run = run_liggghts(script, files={"bad.txt": "0 0\n0.5 0.08\n1 0.05\n"}, check=False)
+    assert run.returncode != 0
+    msg = run.error_message()
+    assert "ERROR" in msg, run.output[-2000:]
+    for w in words:
+        assert w in msg, (w, msg)
