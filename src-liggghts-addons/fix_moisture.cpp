@@ -551,8 +551,12 @@ void FixMoisture::substep(double dt_sub, int phase)
         inflow_ += water_fraction_*dt_sub*q;
       }
   }
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) theta[i] += dt_sub*flux_[i]/volume(i);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    // a saturated surface particle stays at 1: the bath supplies what it passes on
+    if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux_[i];
+    else theta[i] += dt_sub*flux_[i]/volume(i);
+  }
 }
 
 /* ----------------------------------------------------------------------

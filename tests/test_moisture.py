@@ -142,13 +142,20 @@ def steps_at(taus, radius, water_dt):
 
 
 def test_disk_uptake_matches_series(run_liggghts):
-    # R ~ 12 particles; tau = D t/R^2 about 0.02, 0.06, 0.15 (uptake ~ 0.3, 0.5, 0.8)
-    uptake_case(run_liggghts, 2, 12, steps_at((0.02, 0.06, 0.15), 12 * ms.A, 100.0), 100.0)
+    # R ~ 16 particles (~930 disks); tau = D t/R^2 about 0.03, 0.08, 0.2, where the
+    # diffusion length sqrt(D t) spans 3 to 7 particles (uptake ~ 0.35, 0.55, 0.8)
+    uptake_case(run_liggghts, 2, 16, steps_at((0.03, 0.08, 0.2), 16 * ms.A, 100.0), 100.0)
 
 
 def test_sphere_uptake_matches_series(run_liggghts):
-    # R ~ 6 particles (~900 spheres); limit r^2/(6 D) ~ 166 s
-    uptake_case(run_liggghts, 3, 6, steps_at((0.01, 0.04, 0.1), 6 * ms.A, 100.0), 100.0)
+    # R ~ 10 particles (~4200 spheres); limit r^2/(6 D) ~ 166 s; sqrt(D t) 2-5 particles
+    uptake_case(run_liggghts, 3, 10, steps_at((0.05, 0.1, 0.2), 10 * ms.A, 100.0), 100.0)
+
+
+def test_mean_uptake_series_reduce_to_the_classic_ones():
+    for tau in (0.01, 0.05, 0.2):
+        assert disk_mean_uptake(tau, 1.0) == pytest.approx(ms.uptake_disk(tau), rel=1e-12)
+        assert sphere_mean_uptake(tau, 1.0) == pytest.approx(ms.uptake_sphere(tau), rel=1e-12)
 
 
 # ------------------------------------------------------------------ a moving, breaking packing
