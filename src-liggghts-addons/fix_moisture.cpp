@@ -561,13 +561,14 @@ void FixMoisture::substep(double dt_sub, int phase)
 
 /* ----------------------------------------------------------------------
    Which particles the bath or the air reaches. Every rank marks the grid
-   cells its own particles occupy (cell centre within r + s/2 of a
-   particle centre, so touching particles close the gap between them);
+   cells its own particles occupy (cell centre within r + s of a
+   particle centre: a gap narrower than about 2s stays closed, so touching
+   particles and the pores of a packing are sealed);
    MPI_Allreduce gives every rank the whole occupancy, and every rank runs
    the same flood fill from the grid's border through free cells (below the
    water level while immersed). A particle is exposed when a flooded cell
    is face-adjacent to a cell it occupies. A crack that opens wider than
-   about two cells to the outside floods; a closed void does not. The
+   about three cells to the outside floods; a closed void does not. The
    result does not depend on the number of ranks.
 ------------------------------------------------------------------------- */
 
@@ -586,7 +587,7 @@ void FixMoisture::update_exposure(int phase)
   const double *radius = atom->radius;
   const int *mask = atom->mask;
 
-  // the specimen's extent and the default spacing (half the mean diameter)
+  // the specimen's extent and the default spacing (a quarter of the mean diameter)
   double local[7] = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, 0. };
   double local_sum[2] = { 0., 0. };
   for (int i = 0; i < nlocal; i++) {
@@ -602,7 +603,7 @@ void FixMoisture::update_exposure(int phase)
   MPI_Allreduce(local, box, 6, MPI_DOUBLE, MPI_MIN, world);
   MPI_Allreduce(local_sum, sum, 2, MPI_DOUBLE, MPI_SUM, world);
   if (sum[1] == 0.) return;
-  const double s = grid_spacing_ > 0. ? grid_spacing_ : 0.5*sum[0]/sum[1];
+  const double s = grid_spacing_ > 0. ? grid_spacing_ : 0.25*sum[0]/sum[1];
   const int margin = 2;
   double origin[3];
   int n[3] = { 1, 1, 1 };
@@ -624,12 +625,12 @@ void FixMoisture::update_exposure(int phase)
   const long ncell = static_cast<long>(nx)*ny*nz;
   auto cell_of = [&](int ix, int iy, int iz) { return (static_cast<long>(iz)*ny + iy)*nx + ix; };
 
-  // cells a particle occupies: centres within r + s/2 of its centre
+  // cells a particle occupies: centres within r + s of its centre
   std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
   int lo[3], hi[3];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double reach = radius[i] + 0.5*s;
+    const double reach = radius[i] + s;
     for (int k = 0; k < 3; k++) {
       if (k >= dim) { lo[k] = hi[k] = 0; continue; }
       lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));
@@ -692,7 +693,7 @@ void FixMoisture::update_exposure(int phase)
   const double code = immersed ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double reach = radius[i] + 0.5*s;
+    const double reach = radius[i] + s;
     for (int k = 0; k < 3; k++) {
       if (k >= dim) { lo[k] = hi[k] = 0; continue; }
       lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));

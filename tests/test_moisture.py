@@ -295,7 +295,7 @@ def test_immersion_then_drying_with_transfer(run_liggghts):
     assert np.all(th["m[8]"][step <= 190] == 1) and np.all(th["m[8]"][(step >= 210) & (step <= 390)] == 3)
     assert th["m[8]"][-1] == 5
     assert th["m[9]"] == pytest.approx(th["m[4]"], rel=1e-12, abs=1e-20)
-    assert th["m[3]"][np.argmin(np.abs(step - 200))] > 0.3          # wetted
+    assert th["m[3]"][np.argmin(np.abs(step - 200))] > 0.15         # wetted
     assert th["m[1]"][-1] < th["m[1]"][np.argmin(np.abs(step - 200))]  # dried
     assert th["m[2]"][-1] >= 0.1 - 1e-12                            # never below the air
     # per particle: all gain water while immersed; the dried surface loses it
