@@ -45,7 +45,7 @@ namespace {
 enum GlobalOutput {
   OUT_MEAN = 0, OUT_MIN, OUT_MAX, OUT_WATER_VOLUME, OUT_EXPOSED, OUT_SUBSTEPS,
   OUT_WATER_TIME, OUT_BATH_PHASE, OUT_INFLOW, OUT_LIMIT, OUT_PAIRS, OUT_COORDINATION,
-  N_OUTPUTS
+  OUT_CYCLE, N_OUTPUTS
 };
 
 // moistureExposed values
@@ -845,6 +845,7 @@ double FixMoisture::compute_vector(int n)
     case OUT_LIMIT: return last_limit_;
     case OUT_PAIRS: return static_cast<double>(conducting_pairs_);
     case OUT_COORDINATION: return coordination_;
+    case OUT_CYCLE: return bath_.cycle(water_clock());
   }
   return 0.;
 }

@@ -63,7 +63,7 @@ def box_of(points, margin=3 * D_P):
 
 
 MOIST_THERMO = ("thermo_style custom step f_m[1] f_m[2] f_m[3] f_m[4] f_m[5] f_m[6] f_m[7] "
-                "f_m[8] f_m[9] f_m[10] f_m[11] f_m[12]\nthermo_modify format float %.17g\n")
+                "f_m[8] f_m[9] f_m[10] f_m[11] f_m[12] f_m[13]\nthermo_modify format float %.17g\n")
 
 DUMP = ("dump d all custom {every} dump.moist id x y z radius f_moistureTheta "
         "f_moistureExposed f_moisturePhase\n"

@@ -182,7 +182,7 @@ def moving_block_script(steps=600, restart_at=None, read_restart=None, extra_fix
                   "velocity all set v_vxr v_vyr 0\n")
     script += ("fix integr all nve/sphere\nfix e2d all enforce2d\n"
                "compute bs all bond/stats\n" + ms.MOIST_THERMO.replace(
-                   "f_m[12]", "f_m[12] c_bs[1] c_bs[2] c_bs[3]") + "thermo 50\n"
+                   "f_m[13]", "f_m[13] c_bs[1] c_bs[2] c_bs[3]") + "thermo 50\n"
                + ms.DUMP.format(every=100))
     if restart_at:
         script += f"run {restart_at}\nwrite_restart state.restart\nrun {steps - restart_at}\n"
@@ -293,7 +293,7 @@ def test_immersion_then_drying_with_transfer(run_liggghts):
     frames = frames_of(run)
     step = th["Step"]
     assert np.all(th["m[8]"][step <= 190] == 1) and np.all(th["m[8]"][(step >= 210) & (step <= 390)] == 3)
-    assert th["m[8]"][-1] == 5
+    assert th["m[8]"][-1] == 5 and th["m[13]"][-1] == 1
     assert th["m[9]"] == pytest.approx(th["m[4]"], rel=1e-12, abs=1e-20)
     assert th["m[3]"][np.argmin(np.abs(step - 200))] > 0.15         # wetted
     assert th["m[1]"][-1] < th["m[1]"][np.argmin(np.abs(step - 200))]  # dried
