@@ -22,7 +22,7 @@
 #include <string>
 
 #include "atom.h"
-#include "bond_envelope_kernel.h"
+#include "contact_model_constants.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -33,7 +33,6 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_gran.h"
-#include "pair_gran_proxy.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -61,12 +60,12 @@ const double MAX_GRID_CELLS = 5e7;
 FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
   Fix(lmp, narg, arg),
   diffusivity_(0.), time_scale_(1.), coordination_(0.), theta_init_(0.), water_fraction_(1.),
-  forced_substeps_(0), h_wet_(0.), h_dry_(0.), theta_air_(0.), have_level_(false), level_(0.),
+  forced_substeps_(0), water_every_(1), h_wet_(0.), h_dry_(0.), theta_air_(0.), have_level_(false), level_(0.),
   grid_spacing_(0.), exposure_every_(100), swelling_(false), keep_density_(false),
   fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
-  clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt),
+  clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt), advanced_to_(0.),
   inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
-  conducting_pairs_(0), bath_phase_exposure_(-1), exposure_step_(-1), state_offset_(-1),
+  conducting_local_(0), n_pairs_(0), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
   x_build_(NULL), r_build_(NULL), nmax_build_(0)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
@@ -144,6 +143,7 @@ void FixMoisture::parse_args(int narg, char **arg)
     else if (!strcmp(key, "water_fraction"))
       water_fraction_ = number_arg(key, val, 0., HUGE_VAL, "a volume fraction > 0");
     else if (!strcmp(key, "substeps")) forced_substeps_ = integer_arg(key, val, 1);
+    else if (!strcmp(key, "every")) water_every_ = integer_arg(key, val, 1);
     else if (!strcmp(key, "immerse")) bath_.t_wet = number_arg(key, val, 0., HUGE_VAL, "a duration >= 0 (s)");
     else if (!strcmp(key, "dry")) bath_.t_dry = number_arg(key, val, 0., HUGE_VAL, "a duration >= 0 (s)");
     else if (!strcmp(key, "cycles")) bath_.cycles = integer_arg(key, val, 0);
@@ -177,7 +177,7 @@ void FixMoisture::parse_args(int narg, char **arg)
     }
     else {
       const std::string msg = std::string("Fix moisture: unknown keyword '") + key +
-        "': allowed are D, time_scale, coordination, theta_init, water_fraction, substeps, "
+        "': allowed are D, time_scale, coordination, theta_init, water_fraction, substeps, every, "
         "immerse, dry, cycles, start, h_wet, h_dry, theta_air, level, grid, exposure_every, "
         "swell, swell_table, mass, density";
       error->all(FLERR, msg.c_str());
@@ -294,8 +294,7 @@ void FixMoisture::init()
   find_properties();
   PairGran *pair = force->pair ? dynamic_cast<PairGran*>(force->pair) : NULL;
   if (!pair) error->all(FLERR, "Fix moisture needs pair_style gran (its contacts conduct water)");
-  state_offset_ = pair->contact_match("cohesion", "bond/linear")
-                ? static_cast<PairGranProxy*>(pair)->get_history_offset("bond_state") : -1;
+  bonds_ = pair->contact_match("cohesion", "bond/linear");
   if (swelling_ && keep_density_ && !atom->density_flag)
     error->all(FLERR, "Fix moisture: density constant needs per-particle density "
                       "(atom_style sphere or granular)");
@@ -313,6 +312,15 @@ void FixMoisture::setup_pre_force(int)
   fix_dini_->do_forward_comm();
   fix_theta_->do_forward_comm();
   fix_phase_->do_forward_comm();
+  cache_volumes();
+}
+
+/* the capacities V_i of owned and ghost atoms: fixed between neighbour builds */
+void FixMoisture::cache_volumes()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  volume_.resize(nall);
+  for (int i = 0; i < nall; i++) volume_[i] = volume(i);
 }
 
 void FixMoisture::pre_force(int)
@@ -329,6 +337,7 @@ void FixMoisture::setup(int)
   for (int i = 0; i < atom->nlocal; i++)
     if ((atom->mask[i] & groupbit) && dini[i] <= 0.) dini[i] = 2.*atom->radius[i];
   fix_dini_->do_forward_comm();
+  cache_volumes();
 
   bath_phase_exposure_ = -1;
   update_exposure(bath_.phase(water_clock()));
@@ -340,15 +349,16 @@ void FixMoisture::setup(int)
     for (int i = 0; i < atom->nlocal; i++)
       if (atom->mask[i] & groupbit) n_local++;
     MPI_Allreduce(&n_local, &n_group, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-    if (conducting_pairs_ == 0 || n_group == 0)
+    const bigint npairs = conducting_pairs();
+    if (npairs == 0 || n_group == 0)
       error->all(FLERR, "Fix moisture: no conducting pairs (bonds or contacts) to measure the "
                         "coordination number from; give 'coordination z'");
-    coordination_ = 2.*static_cast<double>(conducting_pairs_)/static_cast<double>(n_group);
+    coordination_ = 2.*static_cast<double>(npairs)/static_cast<double>(n_group);
     if (comm->me == 0) {
       char msg[256];
       snprintf(msg, sizeof(msg), "Fix moisture %s: coordination %.6g measured (2 x " BIGINT_FORMAT
                " conducting pairs / " BIGINT_FORMAT " particles); pair conductances use it\n",
-               id, coordination_, conducting_pairs_, n_group);
+               id, coordination_, npairs, n_group);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
@@ -397,12 +407,15 @@ void FixMoisture::post_force(int)
 {
   // a changed dt applies from this step on: the water interval is (t(step-1), t(step)]
   if (update->dt != clock_dt_) rebase_clock(update->ntimestep - 1);
-  advance(update->dt*time_scale_);
+  if (update->ntimestep % water_every_) return;
+  // the water interval since the last advance (t_advanced, t(step)]
+  const double t_begin = advanced_to_;
+  advanced_to_ = water_clock();
+  advance(t_begin, advanced_to_ - t_begin);
 }
 
-void FixMoisture::advance(double dt_water)
+void FixMoisture::advance(double t_begin, double dt_water)
 {
-  const double t_begin = water_clock() - dt_water;
   const int phase = bath_.phase(t_begin);
   if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
     update_exposure(phase);
@@ -414,9 +427,9 @@ void FixMoisture::advance(double dt_water)
   if (forced_substeps_ && dt_water/n > limit) {
     char msg[512];
     snprintf(msg, sizeof(msg), "Fix moisture: substeps = %d gives a water sub-step of %g s "
-             "(time_scale %g x dt %g s / %d), above the explicit stability limit %g s of this "
-             "packing at step " BIGINT_FORMAT "; allowed is substeps >= %d (or leave substeps "
-             "out: automatic)", forced_substeps_, dt_water/n, time_scale_, update->dt, n,
+             "(water step %g s = every x time_scale x dt, / %d), above the explicit stability "
+             "limit %g s of this packing at step " BIGINT_FORMAT "; allowed is substeps >= %d "
+             "(or leave substeps out: automatic)", forced_substeps_, dt_water/n, dt_water, n,
              limit, update->ntimestep, substeps_needed(dt_water, limit));
     error->all(FLERR, msg);
   }
@@ -448,49 +461,69 @@ void FixMoisture::advance(double dt_water)
 
 void FixMoisture::build_pairs()
 {
-  pair_i_.clear();
-  pair_j_.clear();
-  pair_c_.clear();
   const int nlocal = atom->nlocal;
   total_c_.assign(nlocal, 0.);
+  n_pairs_ = 0;
   PairGran *pair = static_cast<PairGran*>(force->pair);
   NeighList *list = pair->list;
   NeighList *hlist = pair->listgranhistory;
-  const bool with_bonds = state_offset_ >= 0 && hlist && hlist->firstdouble;
-  const int dnum = pair->dnum();
+  const bool with_bonds = bonds_ && hlist && hlist->firstneigh;
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   const int *tag = atom->tag;
-  const int dim = domain->dimension;
+  const double *vol = volume_.data();
+  double *total = total_c_.data();
+  // C_ij = kappa (V_i + V_j)/r_ij^2 (pair_conductance_rsq)
+  const double kappa = pair_conductance_rsq(diffusivity_, domain->dimension, 1., 0., coordination_, 1.);
   bigint counted = 0;
   if (list) {
     for (int ii = 0; ii < list->inum; ii++) {
       const int i = list->ilist[ii];
       if (!(mask[i] & groupbit)) continue;
       const int *jlist = list->firstneigh[i];
-      const double *hist = with_bonds ? hlist->firstdouble[i] : NULL;
-      const double vi = volume(i);
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int nj = list->numneigh[i];
+      if (n_pairs_ + nj > static_cast<int>(pair_c_.size())) {
+        const size_t grown = 2*(n_pairs_ + nj);
+        pair_i_.resize(grown);
+        pair_j_.resize(grown);
+        pair_c_.resize(grown);
+      }
+      int *pi = pair_i_.data(), *pj = pair_j_.data();
+      double *pc = pair_c_.data();
+      // bond/linear keeps the cohesion flag of a separated pair exactly while its
+      // bond is intact (LIGGGHTS keeps the history of flagged pairs only), and
+      // clears it when the bond breaks at a gap: read the flags, not the history
+      const int *flags = with_bonds ? hlist->firstneigh[i] : NULL;
+      const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], vi = vol[i];
+      for (int jj = 0; jj < nj; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        if (!(mask[j] & groupbit)) continue;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
         const double rsq = dx*dx + dy*dy + dz*dz;
-        const double radsum = radius[i] + radius[j];
-        const bool intact = hist && hist[dnum*jj + state_offset_] == SlakingBond::BOND_INTACT;
-        if (!intact && rsq >= radsum*radsum) continue;
-        const double c = pair_conductance(diffusivity_, dim, vi, volume(j), coordination_,
-                                          std::sqrt(rsq));
-        pair_i_.push_back(i);
-        pair_j_.push_back(j);
-        pair_c_.push_back(c);
-        total_c_[i] += c;
-        if (j < nlocal) total_c_[j] += c;
+        const double radsum = ri + radius[j];
+        // touching pairs conduct whatever their bond; apart, only an intact bond
+        if (rsq >= radsum*radsum &&
+            !(flags && (flags[jj] & LIGGGHTS::ContactModels::CONTACT_COHESION_MODEL))) continue;
+        if (!(mask[j] & groupbit)) continue;
+        const double c = kappa*(vi + vol[j])/rsq;
+        pi[n_pairs_] = i;
+        pj[n_pairs_] = j;
+        pc[n_pairs_] = c;
+        n_pairs_++;
+        total[i] += c;
+        if (j < nlocal) total[j] += c;
         if (j < nlocal || tag[i] > tag[j]) counted++;
       }
     }
   }
-  MPI_Allreduce(&counted, &conducting_pairs_, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  conducting_local_ = counted;
+}
+
+bigint FixMoisture::conducting_pairs()
+{
+  bigint all = 0;
+  MPI_Allreduce(&conducting_local_, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return all;
 }
 
 /* the smallest V_i/(sum_j C_ij + h A_i) over all ranks (moisture_kernel.h) */
@@ -505,7 +538,7 @@ double FixMoisture::stable_limit()
     const double area = exposed_area(atom->radius[i], domain->dimension);
     if (phase == BATH_IMMERSED && exposed[i] == EXPOSED_TO_WATER && h_wet_ > 0.) c += h_wet_*area;
     if (phase == BATH_DRYING && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*area;
-    local = std::min(local, stable_substep(volume(i), c));
+    local = std::min(local, stable_substep(volume_[i], c));
   }
   double global = HUGE_VAL;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -526,15 +559,14 @@ void FixMoisture::substep(double dt_sub, int phase)
   if (saturate)
     for (int i = 0; i < nlocal; i++)
       if ((mask[i] & groupbit) && exposed[i] == EXPOSED_TO_WATER) {
-        inflow_ += water_fraction_*volume(i)*(1. - theta[i]);
+        inflow_ += water_fraction_*volume_[i]*(1. - theta[i]);
         theta[i] = 1.;
       }
   fix_theta_->do_forward_comm();
   theta = fix_theta_->vector_atom;
 
   flux_.assign(nlocal, 0.);
-  const size_t npairs = pair_c_.size();
-  for (size_t p = 0; p < npairs; p++) {
+  for (int p = 0; p < n_pairs_; p++) {
     const int i = pair_i_[p], j = pair_j_[p];
     const double q = pair_c_[p]*(theta[j] - theta[i]);
     flux_[i] += q;
@@ -555,7 +587,7 @@ void FixMoisture::substep(double dt_sub, int phase)
     if (!(mask[i] & groupbit)) continue;
     // a saturated surface particle stays at 1: the bath supplies what it passes on
     if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux_[i];
-    else theta[i] += dt_sub*flux_[i]/volume(i);
+    else theta[i] += dt_sub*flux_[i]/volume_[i];
   }
 }
 
@@ -843,7 +875,7 @@ double FixMoisture::compute_vector(int n)
     case OUT_WATER_TIME: return water_clock();
     case OUT_BATH_PHASE: return bath_.phase(water_clock());
     case OUT_LIMIT: return last_limit_;
-    case OUT_PAIRS: return static_cast<double>(conducting_pairs_);
+    case OUT_PAIRS: return static_cast<double>(conducting_pairs());
     case OUT_COORDINATION: return coordination_;
     case OUT_CYCLE: return bath_.cycle(water_clock());
   }
@@ -856,17 +888,18 @@ void FixMoisture::write_restart(FILE *fp)
 {
   double inflow_all = 0.;
   MPI_Allreduce(&inflow_, &inflow_all, 1, MPI_DOUBLE, MPI_SUM, world);
-  double list[6];
+  double list[7];
   list[0] = RESTART_VERSION;
   list[1] = water_clock();
   list[2] = static_cast<double>(update->ntimestep);
   list[3] = clock_dt_;
   list[4] = coordination_;
   list[5] = inflow_all + inflow_restart_;
+  list[6] = advanced_to_;
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 6, fp);
+    fwrite(list, sizeof(double), 7, fp);
   }
 }
 
@@ -881,4 +914,5 @@ void FixMoisture::restart(char *buf)
   // the coordination the run started with, unless the script gives one
   if (!(coordination_ > 0.)) coordination_ = list[4];
   inflow_restart_ = list[5];
+  advanced_to_ = list[6];
 }

@@ -56,14 +56,16 @@ class FixMoisture : public Fix {
   double water_clock() const;
   double water_time(bigint step) const;
   void rebase_clock(bigint step);
-  void advance(double dt_water);
+  void advance(double t_begin, double dt_water);
   void build_pairs();
+  bigint conducting_pairs();
   double stable_limit();
   void substep(double dt_sub, int phase);
   void update_exposure(int phase);
   void apply_swelling();
   void store_build_state();
   double volume(int i) const;
+  void cache_volumes();
 
   // physics
   double diffusivity_;        // D, m^2/s
@@ -72,6 +74,7 @@ class FixMoisture : public Fix {
   double theta_init_;
   double water_fraction_;     // saturated water volume per particle volume
   int forced_substeps_;       // 0: automatic
+  int water_every_;           // advance the water every this many steps
   SlakingMoisture::BathSchedule bath_;
   double h_wet_;              // <= 0: exposed particles saturate (theta = 1)
   double h_dry_;
@@ -91,19 +94,22 @@ class FixMoisture : public Fix {
   double clock_time_;
   bigint clock_step_;
   double clock_dt_;
+  double advanced_to_;        // water time the field has been advanced to
   double inflow_;             // water volume that entered through the surface (local)
   double inflow_restart_;     // global value carried across a restart
 
   // conducting pairs of this step: local i, j (local or ghost), conductance
   std::vector<int> pair_i_, pair_j_;
   std::vector<double> pair_c_;
+  int n_pairs_;               // entries in use
   std::vector<double> total_c_, flux_, theta_before_;
+  std::vector<double> volume_;  // V_i of owned and ghost atoms since the last build
   int last_substeps_;
   double last_limit_;
-  bigint conducting_pairs_;
+  bigint conducting_local_;   // conducting pairs counted on this rank
   int bath_phase_exposure_;   // phase the exposure was computed for
   bigint exposure_step_;
-  int state_offset_;          // bond_state history slot of bond/linear, -1 without bonds
+  bool bonds_;                // cohesion bond/linear: separated pairs conduct while bonded
 
   // neighbour safety while swelling (as fix swell/shrink)
   double **x_build_;

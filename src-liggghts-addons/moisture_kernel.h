@@ -67,10 +67,17 @@ inline double exposed_area(double radius, int dimension)
 
 // C_ij (m^3/s per unit theta difference; m^2/s per unit thickness in 2D):
 // see the header.
+inline double pair_conductance_rsq(double diffusivity, int dimension, double volume_i,
+                                   double volume_j, double coordination, double distance_sq)
+{
+  return dimension*diffusivity*(volume_i + volume_j)/(coordination*distance_sq);
+}
+
 inline double pair_conductance(double diffusivity, int dimension, double volume_i,
                                double volume_j, double coordination, double distance)
 {
-  return dimension*diffusivity*(volume_i + volume_j)/(coordination*distance*distance);
+  return pair_conductance_rsq(diffusivity, dimension, volume_i, volume_j, coordination,
+                              distance*distance);
 }
 
 // Explicit Euler on the network: theta_i' = theta_i + dt/V_i (sum_j C_ij

@@ -57,12 +57,14 @@ def front_position(x, theta, level):
     return xc[k] + (cols[k] - level) / (cols[k] - cols[k + 1]) * (xc[k + 1] - xc[k])
 
 
-def test_bar_front_follows_erfc_at_three_times(run_liggghts):
-    script, x0 = bar_script()
+@pytest.mark.parametrize("every,substeps", [(1, 1), (5, 3)])
+def test_bar_front_follows_erfc_at_three_times(run_liggghts, every, substeps):
+    # every 5: 500 s of water every 5th step, in 3 sub-steps below the 249.5 s limit
+    script, x0 = bar_script(extra_fix=f"every {every}")
     run = run_liggghts(script)
     frames = frames_of(run)
     th = run.last_thermo()
-    assert np.all(th["m[6]"][1:] == 1)            # 100 s per step, limit ~250 s: 1 sub-step
+    assert np.all(th["m[6]"][1:] == substeps)
     assert th["m[10]"][-1] == pytest.approx(ms.A ** 2 / (4 * DIFF), rel=1e-9)  # r^2/(2 d D)
     for step in (90, 250, 640):
         t = step * 100.0
@@ -74,6 +76,35 @@ def test_bar_front_follows_erfc_at_three_times(run_liggghts):
             assert got == pytest.approx(expect, rel=0.05), (step, level, got, expect)
         # and the whole profile
         assert np.max(np.abs(theta - ms.erfc_step(x - x0, DIFF, t))) < 0.03
+
+
+@pytest.mark.parametrize("t_mu,crosses", [(1.0, False), (3000.0, True)])
+def test_broken_bond_at_a_gap_blocks_water_intact_bond_conducts(run_liggghts, t_mu, crosses):
+    """The right half of a wet-left/dry-right bar is pulled 20 um away: weak bonds break
+    (t_mu/kn = 10 nm), strong ones hold at the gap (30 um reach). No particle moves after."""
+    pts = ms.hex_positions(20, 4)
+    lo, hi = ms.box_of(pts)
+    lo[1], hi[1] = -ROW / 2, 3.5 * ROW
+    x0 = 9.75 * ms.A
+    script = ms.bonded(2, pts, lo, hi, boundary="f p p", t_mu=t_mu, c_mu=t_mu)
+    script += (f"fix m all moisture D {DIFF} time_scale 1e8 coordination 6\nrun 0\n"
+               f"region left block INF {x0!r} INF INF INF INF units box\n"
+               f"region right block {x0!r} INF INF INF INF INF units box\n"
+               "group right region right\n"
+               "set region left property/atom moistureTheta 1.0\n"
+               "displace_atoms right move 2e-5 0 0 units box\n"
+               "compute bs all bond/stats\n" + ms.MOIST_THERMO.replace(
+                   "f_m[13]", "f_m[13] c_bs[1] c_bs[2]") + "thermo 10\n"
+               + ms.DUMP.format(every=50) + "run 50\n")
+    run = run_liggghts(script)
+    rows = frames_of(run)[50]
+    right = rows[:, X] > x0 + 1e-5
+    th = run.last_thermo()
+    if crosses:
+        assert th["bs[2]"][-1] == 0 and rows[right, THETA].max() > 0.1
+    else:
+        assert th["bs[2]"][-1] >= 8                     # the bonds across broke in tension
+        assert np.all(rows[right, THETA] == 0.0) and np.all(rows[~right, THETA] == 1.0)
 
 
 # ------------------------------------------------------------------ disk and sphere uptake

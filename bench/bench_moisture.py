@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""Cost per bonded step of fix moisture.
+
+The scene: a bonded hexagonal block of 1 mm disks (2D, n x n), integrated with small
+random velocities, pair style of the paper (hooke/stiffness, bond/history, bond/linear,
+bond/width). Variants run on the same binary, alternating, and the median loop time of
+each and the median of the per-round ratios to `none` are reported:
+
+  none        no water (the bonded step's own cost)
+  closed      fix moisture, diffusion only (1 sub-step per step)
+  bath        fix moisture immersed from the surface (exposure every 100 steps),
+              swelling 1 + 0.1 theta
+  bath_soft   bath, with wet bond strengths (the bond law reads theta per bond)
+
+    /usr/bin/python3 bench/bench_moisture.py --n 60 --steps 2000 --reps 3
+"""
+import argparse
+import json
+import re
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "tests"))
+import liggghts_harness as harness  # noqa: E402
+import moisture_scenes as ms  # noqa: E402
+
+WATER = "fix m all moisture D 1e-9 time_scale 1e6 coordination 6"
+
+
+def wet_strengths():
+    return ("fix tw all property/global bondTensileStrengthWet peratomtypepair 1 10.0\n"
+            "fix cw all property/global bondShearStrengthWet peratomtypepair 1 5.0\n")
+
+
+VARIANTS = {
+    "none": ("", ""),
+    "closed": (WATER + "\n", ""),
+    "bath": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", ""),
+    "bath_soft": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", "soft"),
+}
+
+
+def scene(n, steps, variant):
+    water, soft = VARIANTS[variant]
+    pts = ms.hex_positions(n, n)
+    lo, hi = ms.box_of(pts, margin=10 * ms.D_P)
+    script = ms.bonded(2, pts, lo, hi, extra_props=wet_strengths() if soft else "")
+    return (script + water +
+            "variable vxr atom 0.01*sin(7919*x+104729*y)\n"
+            "variable vyr atom 0.01*sin(15485863*x+32452843*y+3)\n"
+            "velocity all set v_vxr v_vyr 0\n"
+            "fix integr all nve/sphere\nfix e2d all enforce2d\nthermo 1000\n"
+            f"run {steps}\n")
+
+
+LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on")
+
+
+def loop_time(run):
+    times = LOOP.findall(run.output)
+    if not times:
+        raise RuntimeError(run.output[-3000:])
+    return float(times[-1])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=60)
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--variants", default=",".join(VARIANTS))
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    names = args.variants.split(",")
+    times = {v: [] for v in names}
+    with tempfile.TemporaryDirectory() as tmp:
+        for rep in range(args.reps):
+            for v in names:
+                run = harness.run(scene(args.n, args.steps, v), Path(tmp) / f"{v}_{rep}")
+                times[v].append(loop_time(run))
+    result = {"particles": args.n * args.n, "steps": args.steps, "reps": args.reps,
+              "median_loop_s": {v: statistics.median(t) for v, t in times.items()}}
+    if "none" in times:
+        result["median_ratio_to_none"] = {
+            v: statistics.median(t / b for t, b in zip(times[v], times["none"])) for v in names}
+    print(json.dumps(result, indent=1))
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
