@@ -8,8 +8,9 @@ each and the median of the per-round ratios to `none` are reported:
 
   none        no water (the bonded step's own cost)
   closed      fix moisture, diffusion only (1 sub-step per step)
-  bath        fix moisture immersed from the surface (exposure every 100 steps),
-              swelling 1 + 0.1 theta
+  closed_every10  the same, the water advanced every 10th step
+  bath        fix moisture immersed from the surface through a transfer
+              coefficient (exposure every 100 steps), swelling 1 + 0.1 theta
   bath_soft   bath, with wet bond strengths (the bond law reads theta per bond)
 
     /usr/bin/python3 bench/bench_moisture.py --n 60 --steps 2000 --reps 3
@@ -38,6 +39,7 @@ def wet_strengths():
 VARIANTS = {
     "none": ("", ""),
     "closed": (WATER + "\n", ""),
+    "closed_every10": (WATER + " every 10\n", ""),
     "bath": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", ""),
     "bath_soft": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", "soft"),
 }

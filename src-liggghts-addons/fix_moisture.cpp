@@ -365,7 +365,7 @@ void FixMoisture::setup(int)
   }
   build_pairs();
   last_limit_ = stable_limit();
-  if (swelling_) apply_swelling();
+  if (swelling_) apply_swelling(false);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -450,7 +450,7 @@ void FixMoisture::advance(double t_begin, double dt_water)
   // ghosts current for the bond law of the next step
   fix_theta_->do_forward_comm();
   fix_phase_->do_forward_comm();
-  if (swelling_) apply_swelling();
+  if (swelling_) apply_swelling(true);
 }
 
 /* ----------------------------------------------------------------------
@@ -758,8 +758,9 @@ void FixMoisture::update_exposure(int phase)
    and pair forces
 ------------------------------------------------------------------------- */
 
-void FixMoisture::apply_swelling()
+void FixMoisture::apply_swelling(bool only_changed)
 {
+  const double *phase = fix_phase_->vector_atom;
   double *radius = atom->radius;
   double *rmass = atom->rmass;
   double *density = atom->density_flag ? atom->density : NULL;
@@ -776,7 +777,7 @@ void FixMoisture::apply_swelling()
   const bool check = nlocal <= nmax_build_;
   int exceeded = 0;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit) || dini[i] <= 0.) continue;
+    if (!(mask[i] & groupbit) || dini[i] <= 0. || (only_changed && phase[i] == 0.)) continue;
     const double r = 0.5*dini[i]*swelling_law_.relative_diameter(theta[i]);
     if (r == radius[i]) continue;
     const double vol = particle_volume(r, dim);

@@ -62,7 +62,7 @@ class FixMoisture : public Fix {
   double stable_limit();
   void substep(double dt_sub, int phase);
   void update_exposure(int phase);
-  void apply_swelling();
+  void apply_swelling(bool only_changed);
   void store_build_state();
   double volume(int i) const;
   void cache_volumes();
