@@ -380,3 +380,64 @@ def test_bad_input_is_an_error_naming_keyword_value_and_range(run_liggghts, args
     assert "ERROR" in msg, run.output[-2000:]
     for w in words:
         assert w in msg, (w, msg)
+
+
+# ------------------------------------------------------------------ softened bonds
+
+WET_T_MU, WET_C_MU = 10.0, 5.0
+DRY_T_MU, DRY_C_MU = 100.0, 50.0
+
+
+def wet_props(t_mu_wet=WET_T_MU, c_mu_wet=WET_C_MU):
+    return (f"fix tw all property/global bondTensileStrengthWet peratomtypepair 1 {t_mu_wet!r}\n"
+            f"fix cw all property/global bondShearStrengthWet peratomtypepair 1 {c_mu_wet!r}\n")
+
+
+def pulled_pair(theta_1, theta_2, steps=4800, pull=0.0025, extra_props=None):
+    """bond_scenes' pair pulled apart at `pull` m/s (0.025 N of tension per step), the two
+    particles holding water theta_1, theta_2 (D so small that they keep it)."""
+    script = ms.bs.pair_script(ms.D_P, steps, velocity=(pull, 0, 0), t_mu=DRY_T_MU,
+                               c_mu=DRY_C_MU, extra_props=wet_props() if extra_props is None
+                               else extra_props)
+    water = ("fix m all moisture D 1e-30 coordination 6\nrun 0\n"
+             f"set atom 1 property/atom moistureTheta {theta_1!r}\n"
+             f"set atom 2 property/atom moistureTheta {theta_2!r}\n")
+    script = script.replace("form_bonds\n", "form_bonds\n" + water)
+    return script.replace("c_bs[6] c_tq1", "c_bs[6] c_bs[7] c_tq1")
+
+
+@pytest.mark.parametrize("theta_1,theta_2", [(0.0, 0.0), (0.5, 0.5), (0.2, 0.8), (1.0, 1.0)])
+def test_bonded_pair_breaks_at_the_interpolated_strength(run_liggghts, theta_1, theta_2):
+    run = run_liggghts(pulled_pair(theta_1, theta_2))
+    b = run.thermo[-1]
+    fn, ft, r = ms.bs.normal_and_shear(b)
+    intact = b["bs[1]"] == 1
+    assert intact[0] and not intact[-1]
+    theta = 0.5 * (theta_1 + theta_2)
+    expect = DRY_T_MU + (WET_T_MU - DRY_T_MU) * theta
+    assert abs(-fn[intact].min() - expect) <= 0.01 * expect
+    assert b["bs[2]"][-1] == 1
+    # counted as broken while wet-weakened exactly when the pair held water
+    assert b["bs[7]"][-1] == (1 if theta > 0 else 0)
+
+
+def test_without_wet_strengths_water_does_not_soften(run_liggghts):
+    run = run_liggghts(pulled_pair(1.0, 1.0, extra_props=""))
+    b = run.thermo[-1]
+    fn, ft, r = ms.bs.normal_and_shear(b)
+    intact = b["bs[1]"] == 1
+    assert abs(-fn[intact].min() - DRY_T_MU) <= 0.01 * DRY_T_MU
+    assert b["bs[7]"][-1] == 0
+
+
+@pytest.mark.parametrize("props,words", [
+    (wet_props(t_mu_wet=120.0), ["bondTensileStrengthWet", "wet = 120", "dry = 100",
+                                 "0 <= wet <= dry"]),
+    (wet_props(c_mu_wet=-1.0), ["bondShearStrengthWet", "wet = -1", "0 <= wet <= dry"]),
+])
+def test_wet_strength_above_dry_is_an_error(run_liggghts, props, words):
+    run = run_liggghts(pulled_pair(0.5, 0.5, steps=10, extra_props=props), check=False)
+    assert run.returncode != 0
+    msg = run.error_message()
+    for w in words:
+        assert w in msg, (w, msg)
