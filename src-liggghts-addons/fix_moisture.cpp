@@ -338,6 +338,7 @@ void FixMoisture::setup(int)
     if ((atom->mask[i] & groupbit) && dini[i] <= 0.) dini[i] = 2.*atom->radius[i];
   fix_dini_->do_forward_comm();
   cache_volumes();
+  check_theta_range();
 
   bath_phase_exposure_ = -1;
   update_exposure(bath_.phase(water_clock()));
@@ -366,6 +367,25 @@ void FixMoisture::setup(int)
   build_pairs();
   last_limit_ = stable_limit();
   if (swelling_) apply_swelling(false);
+}
+
+/* theta set by the script ("set ... property/atom moistureTheta") must be a water content */
+void FixMoisture::check_theta_range()
+{
+  const double *theta = fix_theta_->vector_atom;
+  double local[2] = { HUGE_VAL, HUGE_VAL }, global[2];
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      local[0] = std::min(local[0], theta[i]);
+      local[1] = std::min(local[1], -theta[i]);
+    }
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_MIN, world);
+  if (global[0] == HUGE_VAL || (global[0] >= 0. && -global[1] <= 1.)) return;
+  char msg[256];
+  snprintf(msg, sizeof(msg), "Fix moisture: moistureTheta = %g: allowed is 0 <= theta <= 1 "
+           "(a particle of the group holds it; see 'set ... property/atom moistureTheta')",
+           global[0] < 0. ? global[0] : -global[1]);
+  error->all(FLERR, msg);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -438,7 +458,7 @@ void FixMoisture::advance(double t_begin, double dt_water)
   const int nlocal = atom->nlocal;
   const double *theta = fix_theta_->vector_atom;
   theta_before_.assign(theta, theta + nlocal);
-  for (int k = 0; k < n; k++) substep(dt_water/n, phase);
+  for (int k = 0; k < n; k++) substep(dt_water/n, phase, k == 0);
 
   // each particle's phase: swelling while its water content rises
   theta = fix_theta_->vector_atom;
@@ -449,7 +469,7 @@ void FixMoisture::advance(double t_begin, double dt_water)
   }
   // ghosts current for the bond law of the next step
   fix_theta_->do_forward_comm();
-  fix_phase_->do_forward_comm();
+  if (bonds_) fix_phase_->do_forward_comm();
   if (swelling_) apply_swelling(true);
 }
 
@@ -547,7 +567,7 @@ double FixMoisture::stable_limit()
 
 /* ---------------------------------------------------------------------- */
 
-void FixMoisture::substep(double dt_sub, int phase)
+void FixMoisture::substep(double dt_sub, int phase, bool ghosts_current)
 {
   const int nlocal = atom->nlocal;
   double *theta = fix_theta_->vector_atom;
@@ -562,7 +582,9 @@ void FixMoisture::substep(double dt_sub, int phase)
         inflow_ += water_fraction_*volume_[i]*(1. - theta[i]);
         theta[i] = 1.;
       }
-  fix_theta_->do_forward_comm();
+  // ghosts hold the values of the last advance (or of the last build) unless a
+  // sub-step of this advance or the bath changed them
+  if (saturate || !ghosts_current) fix_theta_->do_forward_comm();
   theta = fix_theta_->vector_atom;
 
   flux_.assign(nlocal, 0.);

@@ -52,6 +52,7 @@ class FixMoisture : public Fix {
   void create_property(class FixPropertyAtom *&fix, const char *name, bool restart,
                        bool ghost, double value);
   void find_properties();
+  void check_theta_range();
 
   double water_clock() const;
   double water_time(bigint step) const;
@@ -60,7 +61,7 @@ class FixMoisture : public Fix {
   void build_pairs();
   bigint conducting_pairs();
   double stable_limit();
-  void substep(double dt_sub, int phase);
+  void substep(double dt_sub, int phase, bool ghosts_current);
   void update_exposure(int phase);
   void apply_swelling(bool only_changed);
   void store_build_state();

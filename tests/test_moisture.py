@@ -358,6 +358,16 @@ def test_diameters_follow_swelling_law_of_theta(run_liggghts, law):
 
 # ------------------------------------------------------------------ bad input
 
+def test_theta_set_outside_its_range_is_an_error(run_liggghts):
+    pts = ms.hex_positions(6, 4)
+    lo, hi = ms.box_of(pts)
+    script = (ms.bonded(2, pts, lo, hi) + "fix m all moisture D 1e-9\nrun 0\n"
+              "set atom 3 property/atom moistureTheta 1.25\nrun 2\n")
+    run = run_liggghts(script, check=False)
+    assert run.returncode != 0
+    assert "moistureTheta = 1.25: allowed is 0 <= theta <= 1" in run.error_message()
+
+
 @pytest.mark.parametrize("args,words", [
     ("D 0", ["D = 0", "> 0"]),
     ("D -1e-9", ["D = -1e-9", "> 0"]),
