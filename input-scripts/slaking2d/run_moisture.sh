@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Water from the surface beside the uniform schedule (issue 12): the 2D slaking scene on a
+# reduced square specimen, once with the paper's uniform diameter schedule (swell_fix.in)
+# and once immersed and dried through its surface by fix moisture (swell_moisture.in),
+# each particle swelling with its own water content and, with T_MU_WET, its bonds
+# softening with it. Then the pictures: displacement snapshots and bond counts
+# (postprocess/slaking2d.py) and theta with broken bonds (postprocess/moisture2d.py).
+#
+#   bash run_moisture.sh                                   # t_mu = 100 N dry, 10 N wet, S = 200
+#   SPEEDUP=100 OUT=results_moisture_s100 bash run_moisture.sh
+#
+# Environment: T_MU (dry, N, default 100), T_MU_WET (N, default 10; -1: no softening),
+# C_MU (default 0, the paper's), SPEEDUP (S, default 200), SIZE (m, default 0.03),
+# WATER_SCALE (water seconds per paper second, default 2.5e4), VARIANTS ("uniform
+# moisture"), OUT (default results_moisture), NP (default 2), LIGGGHTS, CACHE.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+t_mu=${T_MU:-100}
+t_mu_wet=${T_MU_WET:-10}
+c_mu=${C_MU:-0}
+speedup=${SPEEDUP:-200}
+size=${SIZE:-0.03}
+water_scale=${WATER_SCALE:-2.5e4}
+variants=${VARIANTS:-"uniform moisture"}
+out=${OUT:-results_moisture}
+case $out in /*) ;; *) out=$here/$out ;; esac
+np=${NP:-2}
+liggghts=${LIGGGHTS:-$repo/build/liggghts}
+cache=${CACHE:-$here/specimen_cache_${size}}
+py=/usr/bin/python3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+
+if [ ! -f "$cache/specimen.data" ]; then
+  echo "moisture: preparing the $size m square specimen (seed 1) into $cache"
+  $py "$repo/input-scripts/specimen/prepare_specimen.py" rect2d --width "$size" --height "$size" \
+    --seed 1 --workdir "$cache" --liggghts "$liggghts" > "$cache.log" 2>&1
+fi
+mkdir -p "$out"
+ln -sfn "$repo/input-scripts/common" "$out/common"
+for variant in $variants; do
+  run=$out/$variant
+  mkdir -p "$run"
+  cp "$here/in.slaking2d" "$cache/specimen.data" "$run/"
+  case $variant in
+    uniform)  swell=(-var swell_file ../common/swell_fix.in) ;;
+    moisture) swell=(-var swell_file ../common/swell_moisture.in -var t_mu_wet "$t_mu_wet"
+                     -var water_scale "$water_scale") ;;
+    *) echo "moisture: variant $variant; allowed: uniform, moisture" >&2; exit 2 ;;
+  esac
+  echo "moisture: $variant, t_mu = $t_mu N (wet $t_mu_wet N), S = $speedup, $np ranks"
+  start=$(date +%s)
+  (cd "$run" && mpirun -np "$np" "$liggghts" -in in.slaking2d -echo none -log log.liggghts \
+     -var t_mu "$t_mu" -var c_mu "$c_mu" -var speedup "$speedup" -var ramp 0 \
+     -var thermo_every 20000 -var contact_file ../common/contact_bond.in "${swell[@]}" \
+     > stdout.txt 2>&1) || { echo "moisture: run failed, see $run/stdout.txt" >&2; exit 1; }
+  echo "moisture: $variant done in $(( $(date +%s) - start )) s wall" | tee "$run/wall.txt"
+  $py "$repo/postprocess/slaking2d.py" "$run" --speedup "$speedup" > "$run/postprocess.log"
+  if [ "$variant" = moisture ]; then
+    $py "$repo/postprocess/moisture2d.py" "$run" --speedup "$speedup" | tee "$run/water.txt"
+  fi
+done
