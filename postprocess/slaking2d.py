@@ -6,6 +6,7 @@
 
 For one run it writes into RUN_DIR:
   snapshot_t<paper time>.png  every dump frame, coloured by displacement from t = 0 (Fig. 6);
+  snapshots.png               all of them side by side, small enough to commit (gallery.py);
   enlarged_final.png          the last frame, a window `zoom` x the specimen's size
                               around its centre (Fig. 7);
   bonds.png                   bonded-contact count against paper time (Fig. 8a), and the
@@ -18,18 +19,22 @@ Paper time is simulated time x speedup. Files of resumed runs (run tags) are mer
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 
-import render2d
-import specimen_measures
-from liggghts_io import read_dump
-from results import write_results
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: slaking_tools
+import gallery  # noqa: E402
+import render2d  # noqa: E402
+import specimen_measures  # noqa: E402
+from results import write_results  # noqa: E402
+from slaking_tools.readers import read_dump  # noqa: E402
 
 COUNT_COLUMNS = ("step", "time", "phase", "cycle", "d_ratio", "d_measured", "bond_count",
                  "broken_tension", "broken_shear", "broken_swelling", "broken_shrinking")
 PHASE_NAMES = {1: "swelling", 2: "wet_dwell", 3: "shrinking", 4: "dry_dwell"}
+DUMP_COLUMNS = ("id", "x", "y", "radius")
 
 
 def read_counts(run_dir) -> dict:
@@ -142,8 +147,12 @@ def analyse_run(run_dir, speedup, dt, zoom, results_name):
     frames = read_frames(run_dir)
     images = render_snapshots(run_dir, frames, dt, speedup, zoom)
     plot_counts([counts], [Path(run_dir).resolve().name], speedup, Path(run_dir) / "bonds.png")
+    # the figures a reader gets from git: full-size snapshots stay in the run folder
+    gallery.strip(run_dir)
+    for name in ("enlarged_final.png", "bonds.png"):
+        gallery.shrink(Path(run_dir) / name)
     bonds0, bonds_end = float(counts["bond_count"][0]), float(counts["bond_count"][-1])
-    results = {"speedup": speedup, "images": images + ["bonds.png"],
+    results = {"speedup": speedup, "images": images + ["bonds.png", "snapshots.png"],
                "snapshots": snapshot_measures(frames, speedup),
                "bonds_initial": bonds0, "bonds_final": bonds_end,
                "broken_fraction": (1 - bonds_end / bonds0) if bonds0 else 0.0,
@@ -154,7 +163,11 @@ def analyse_run(run_dir, speedup, dt, zoom, results_name):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="Input of RUN_DIR: counts.*.txt (fix ave/time rows, "
+                                "columns " + " ".join(COUNT_COLUMNS) + "; in.slaking2d writes "
+                                "them) and dump.*.particles (dump custom with columns "
+                                + " ".join(DUMP_COLUMNS) + ", more allowed).")
     p.add_argument("runs", nargs="+")
     p.add_argument("--speedup", type=float, default=1.0, help="S of the run(s)")
     p.add_argument("--dt", type=float, default=5.0e-7, help="time step of the run(s), s")
@@ -167,6 +180,7 @@ def main(argv=None):
     if a.compare:
         labels = a.label or [Path(r).resolve().name for r in a.runs]
         plot_counts([read_counts(r) for r in a.runs], labels, a.speedup, a.png)
+        gallery.shrink(a.png)
         return
     for run in a.runs:
         r = analyse_run(run, a.speedup, a.dt, a.zoom, a.results)

@@ -6,7 +6,7 @@
     state codes and contact-history slots, the columns of the per-atom
     property bondEvents, and the phase codes of fix swell/shrink. Every
     style that reads them includes this header; Python reads the values
-    from this file (postprocess/slaking_layout.py), so nothing is copied.
+    from this file (slaking_tools/layout.py), so nothing is copied.
     No LIGGGHTS includes.
 ------------------------------------------------------------------------- */
 

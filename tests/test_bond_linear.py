@@ -6,7 +6,7 @@ import pytest
 
 import bond_scenes as sc
 from bond_scenes import D, KN, KT, MU
-from slaking_layout import history_column, history_names
+from slaking_tools.layout import history_column, history_names
 
 T_MU, C_MU = 100.0, 50.0
 PULL = 0.01    # m/s: 1e-9 m and 0.1 N of normal force per 1e-7 s step
