@@ -11,6 +11,7 @@ the specimen in grey. Prints the mean theta and the broken-bond count per snapsh
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -18,8 +19,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: slaking_tools
 import render2d  # noqa: E402
-from liggghts_io import read_dump  # noqa: E402
+from slaking_tools.readers import read_dump  # noqa: E402
 
 
 def read_frames(run_dir):

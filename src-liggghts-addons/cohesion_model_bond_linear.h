@@ -18,6 +18,9 @@
     code: it is exactly stock tangential history.
 
     Bonds form only through the form_bonds command (bond_linear_formation.h).
+    With fix moisture and wet strengths (bondTensileStrengthWet,
+    bondShearStrengthWet) the envelope softens with the pair's water content
+    (moisture_kernel.h); without them nothing here reads water.
     Docs: docs/cohesion_bond_linear.txt.
 ------------------------------------------------------------------------- */
 
@@ -33,6 +36,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <string>
 #include <vector>
 #include "atom.h"
 #include "comm.h"
@@ -48,6 +52,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "update.h"
 #include "bond_step_kernel.h"
 #include "bond_linear_formation.h"
+#include "moisture_kernel.h"
 #include "slaking_layout.h"
 
 namespace MODEL_PARAMS
@@ -57,6 +62,12 @@ namespace MODEL_PARAMS
 
   inline static MatrixProperty* createBondShearStrength(PropertyRegistry & registry, const char * caller, bool)
   { return createPerTypePairProperty(registry, "bondShearStrength", caller); }
+
+  inline static MatrixProperty* createBondTensileStrengthWet(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "bondTensileStrengthWet", caller); }
+
+  inline static MatrixProperty* createBondShearStrengthWet(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "bondShearStrengthWet", caller); }
 }
 
 namespace LIGGGHTS {
@@ -76,7 +87,8 @@ namespace ContactModels {
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
       absolute_damping(false), tangential_damping(true), forming(false), reach_factor(0.),
-      fix_events(NULL), fix_phase(NULL), ntypes_1(0)
+      fix_events(NULL), fix_phase(NULL), fix_theta(NULL), fix_water_phase(NULL), softening(false),
+      ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
@@ -173,6 +185,7 @@ namespace ContactModels {
           t.gamma_t = tangential_damping ? gamma_t[a][b] : 0.;
           max_reach = std::max(max_reach, gap_tolerance + t.tensile_reach);
         }
+      connect_water(registry);
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
       // factor 2 leaves room for particles shrinking during a run. Bonds are
@@ -195,11 +208,13 @@ namespace ContactModels {
           "cohesion bond/linear", false));
       if (!fix_events) {
         const char *arg[] = {"bondEvents", "all", "property/atom", "bondEvents", "vector",
-                             "yes", "no", "no", "0.", "0.", "0.", "0.", "0.", "0.", "0."};
+                             "yes", "no", "no", "0.", "0.", "0.", "0.", "0.", "0.", "0.", "0."};
         fix_events = modify->add_fix_property_atom(8 + SlakingBond::N_BOND_EVENTS,
                                                    const_cast<char**>(arg), "cohesion bond/linear");
       }
       fix_phase = modify->find_fix_style_strict("swell/shrink", 0);
+      fix_water_phase = fix_phase ? NULL : static_cast<FixPropertyAtom*>(modify->find_fix_property(
+          "moisturePhase", "property/atom", "scalar", 0, 0, "cohesion bond/linear", false));
       forming = SlakingBond::formation_requested(modify);
     }
 
@@ -249,6 +264,9 @@ namespace ContactModels {
       if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
 
       const TypePair &t = type_pair(sidata.itype, sidata.jtype);
+      SlakingBond::BondParams wet;
+      const double theta = softening ? soften(t, sidata.i, sidata.j, hist, wet) : 0.;
+      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
       SlakingBond::BondKinematics k;
       k.overlap = sidata.deltan;
       k.vn = sidata.vn;
@@ -258,7 +276,7 @@ namespace ContactModels {
       k.gamma_t = sidata.gammat;
       k.dt = update_history ? update->dt : 0.;
       const SlakingBond::BondMemory m = memory(hist, shear);
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, m, k);
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step(bond, m, k);
       if (!update_history) check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
@@ -270,7 +288,7 @@ namespace ContactModels {
         // one; stock tangential history adds this step's increment next
         if (update_history) {
           for (int c = 0; c < 3; c++) shear[c] = r.shear[c] - k.vt[c]*update->dt;
-          record_break(sidata, hist, r.state);
+          record_break(sidata, hist, r.state, theta);
         }
         const double no_shear[3] = { 0., 0., 0. };
         apply(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
@@ -302,6 +320,9 @@ namespace ContactModels {
       const bool update_history = scdata.computeflag && scdata.shearupdate;
       const int i = scdata.i, j = scdata.j;
       const TypePair &t = type_pair(scdata.itype, scdata.jtype);
+      SlakingBond::BondParams wet;
+      const double theta = softening ? soften(t, i, j, hist, wet) : 0.;
+      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
       SlakingBond::BondKinematics k;
       k.overlap = overlap;
       const double rinv = 1./r_dist;
@@ -331,12 +352,12 @@ namespace ContactModels {
       k.gamma_t = damping_mass*t.gamma_t;
       k.dt = update_history ? update->dt : 0.;
 
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step(t.bond, memory(hist, shear), k);
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step(bond, memory(hist, shear), k);
       if (!update_history) check_reach(scdata, hist, t, -overlap);
       if (r.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
         if (update_history) {
-          record_break(scdata, hist, r.state);
+          record_break(scdata, hist, r.state, theta);
           shear[0] = shear[1] = shear[2] = 0.;
           if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
         }
@@ -367,6 +388,9 @@ namespace ContactModels {
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;
+    FixPropertyAtom *fix_theta;        // fix moisture's water content, NULL without it
+    FixPropertyAtom *fix_water_phase;  // its per-particle phase, when no swell/shrink fix
+    bool softening;                    // fix moisture and wet strengths: the envelope softens
 
     // What a bond of a type pair needs each step, gathered at each run's init
     // from the properties: one look-up per bond instead of one per property.
@@ -375,11 +399,84 @@ namespace ContactModels {
       double tensile_capacity;  // at zero shear, for rolling_friction bond/width
       double tensile_reach;     // t_mu/kn: the gap at which a bond breaks in tension
       double gamma_n, gamma_t;  // per unit m* (or absolute); gamma_t 0 with tangential_damping off
+      double tensile_wet, shear_wet;  // t_mu, c_mu at theta = 1 (softening only)
     };
     std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
     int ntypes_1;
 
     const TypePair &type_pair(int itype, int jtype) const { return type_pairs[itype*ntypes_1 + jtype]; }
+
+    // Water softens the envelope (fix moisture): wet strengths per type pair, read
+    // only when both they and a moisture fix exist; water only weakens.
+    void connect_water(PropertyRegistry & registry)
+    {
+      fix_theta = static_cast<FixPropertyAtom*>(modify->find_fix_property(
+          "moistureTheta", "property/atom", "scalar", 0, 0, "cohesion bond/linear", false));
+      const char *names[2] = { "bondTensileStrengthWet", "bondShearStrengthWet" };
+      bool given[2];
+      for (int w = 0; w < 2; w++)
+        given[w] = modify->find_fix_property(names[w], "property/global", "peratomtypepair",
+                                             0, 0, "cohesion bond/linear", false) != NULL;
+      softening = fix_theta && (given[0] || given[1]);
+      if (!fix_theta && (given[0] || given[1]) && comm->me == 0)
+        error->warning(FLERR, "cohesion bond/linear: wet bond strengths are defined but there "
+                       "is no fix moisture: bonds keep their dry strengths");
+      if (!softening) return;
+      double **wet_strength[2] = { NULL, NULL };
+      if (given[0]) {
+        registry.registerProperty(names[0], &MODEL_PARAMS::createBondTensileStrengthWet);
+        registry.connect(names[0], wet_strength[0], "cohesion bond/linear");
+      }
+      if (given[1]) {
+        registry.registerProperty(names[1], &MODEL_PARAMS::createBondShearStrengthWet);
+        registry.connect(names[1], wet_strength[1], "cohesion bond/linear");
+      }
+      for (int a = 1; a < ntypes_1; a++)
+        for (int b = 1; b < ntypes_1; b++) {
+          TypePair &t = type_pairs[a*ntypes_1 + b];
+          const double dry[2] = { t.bond.envelope.tensile_strength, t.bond.envelope.shear_strength };
+          double wet[2];
+          for (int w = 0; w < 2; w++) {
+            wet[w] = given[w] ? wet_strength[w][a][b] : dry[w];
+            const std::string msg = SlakingMoisture::validate_softening(names[w], dry[w], wet[w]);
+            if (!msg.empty()) {
+              char where[64];
+              snprintf(where, sizeof(where), " (N, atom types %d %d)", a, b);
+              error->all(FLERR, ("cohesion bond/linear: " + msg + where).c_str());
+            }
+          }
+          t.tensile_wet = wet[0];
+          t.shear_wet = wet[1];
+        }
+    }
+
+    // The bond's parameters at the pair's water content (mean of its two
+    // particles, linear between dry and wet); the capacity that rolling
+    // friction bond/width reads follows. Returns the pair's theta.
+    double soften(const TypePair &t, int i, int j, double *hist, SlakingBond::BondParams &wet) const
+    {
+      const double *theta = fix_theta->vector_atom;
+      const double th = SlakingMoisture::pair_theta(theta[i], theta[j]);
+      wet = t.bond;
+      wet.envelope.tensile_strength = SlakingMoisture::softened(
+          t.bond.envelope.tensile_strength, t.tensile_wet, th);
+      wet.envelope.shear_strength = SlakingMoisture::softened(
+          t.bond.envelope.shear_strength, t.shear_wet, th);
+      hist[SlakingBond::SLOT_TENSILE_CAPACITY] = SlakingBond::tensile_capacity_at_zero_shear(wet.envelope);
+      return th;
+    }
+
+    // A bond between two particles swells when one of them takes up water and
+    // neither loses it (and the reverse); between a swelling and a shrinking
+    // particle, or two steady ones, its break counts as 'other'.
+    int water_phase(int i, int j) const
+    {
+      const double *ph = fix_water_phase->vector_atom;
+      const bool up = ph[i] == SwellShrink::SWELLING || ph[j] == SwellShrink::SWELLING;
+      const bool down = ph[i] == SwellShrink::SHRINKING || ph[j] == SwellShrink::SHRINKING;
+      return up && !down ? SwellShrink::SWELLING : down && !up ? SwellShrink::SHRINKING
+                                                                 : SwellShrink::NOT_STARTED;
+    }
 
     static SlakingBond::BondMemory memory(const double *hist, const double *shear)
     {
@@ -428,7 +525,8 @@ namespace ContactModels {
       }
     }
 
-    void record_break(SurfacesCloseData & d, double *hist, SlakingBond::BondState mode)
+    void record_break(SurfacesCloseData & d, double *hist, SlakingBond::BondState mode,
+                      double theta)
     {
       hist[SlakingBond::SLOT_STATE] = mode;
       hist[SlakingBond::SLOT_REF_OVERLAP] = 0.;  // a broken pair is an ordinary contact
@@ -439,7 +537,8 @@ namespace ContactModels {
       events[mode == SlakingBond::BOND_BROKEN_TENSION ? SlakingBond::EVENT_BROKEN_TENSION
                                                        : SlakingBond::EVENT_BROKEN_SHEAR] += 1.;
       const int phase = fix_phase ? static_cast<int>(fix_phase->compute_vector(0))
-                                  : SwellShrink::NOT_STARTED;
+                      : fix_water_phase ? water_phase(d.i, d.j) : SwellShrink::NOT_STARTED;
+      if (theta > 0.) events[SlakingBond::EVENT_BROKEN_WET] += 1.;
       events[phase == SwellShrink::SWELLING ? SlakingBond::EVENT_BROKEN_SWELLING
              : phase == SwellShrink::SHRINKING ? SlakingBond::EVENT_BROKEN_SHRINKING
              : SlakingBond::EVENT_BROKEN_OTHER] += 1.;

@@ -46,7 +46,8 @@ enum BondEventColumn {
   EVENT_BROKEN_SHRINKING = 4,
   EVENT_BROKEN_OTHER = 5,   // no swell/shrink fix, or its schedule dwelling or over
   EVENT_FORMED_AT_GAP = 6,  // of the bonds formed, those formed across a gap
-  N_BOND_EVENTS = 7
+  EVENT_BROKEN_WET = 7,     // of the breaks, those of pairs softened by water (fix moisture)
+  N_BOND_EVENTS = 8
 };
 
 }  // namespace SlakingBond

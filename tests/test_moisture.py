@@ -11,7 +11,7 @@ import pytest
 from scipy import special
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "postprocess"))
-from liggghts_io import read_dump_tables  # noqa: E402
+from slaking_tools.readers import read_dump_tables  # noqa: E402
 
 import moisture_scenes as ms  # noqa: E402
 
@@ -413,7 +413,10 @@ def pulled_pair(theta_1, theta_2, steps=4800, pull=0.0025, extra_props=None):
              f"set atom 1 property/atom moistureTheta {theta_1!r}\n"
              f"set atom 2 property/atom moistureTheta {theta_2!r}\n")
     script = script.replace("form_bonds\n", "form_bonds\n" + water)
-    return script.replace("c_bs[6] c_tq1", "c_bs[6] c_bs[7] c_tq1")
+    # bondEvents column EVENT_BROKEN_WET (1-based 8): breaks while wet-weakened
+    script = script.replace("thermo_style custom step", "compute wet all reduce sum f_bondEvents[8]\n"
+                            "thermo_style custom step", 1)
+    return script.replace("c_bs[6] c_tq1", "c_bs[6] c_wet c_tq1")
 
 
 @pytest.mark.parametrize("theta_1,theta_2", [(0.0, 0.0), (0.5, 0.5), (0.2, 0.8), (1.0, 1.0)])
@@ -428,7 +431,7 @@ def test_bonded_pair_breaks_at_the_interpolated_strength(run_liggghts, theta_1, 
     assert abs(-fn[intact].min() - expect) <= 0.01 * expect
     assert b["bs[2]"][-1] == 1
     # counted as broken while wet-weakened exactly when the pair held water
-    assert b["bs[7]"][-1] == (1 if theta > 0 else 0)
+    assert b["wet"][-1] == (1 if theta > 0 else 0)
 
 
 def test_without_wet_strengths_water_does_not_soften(run_liggghts):
@@ -437,7 +440,7 @@ def test_without_wet_strengths_water_does_not_soften(run_liggghts):
     fn, ft, r = ms.bs.normal_and_shear(b)
     intact = b["bs[1]"] == 1
     assert abs(-fn[intact].min() - DRY_T_MU) <= 0.01 * DRY_T_MU
-    assert b["bs[7]"][-1] == 0
+    assert b["wet"][-1] == 0
 
 
 @pytest.mark.parametrize("props,words", [
