@@ -24,11 +24,11 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "tests"))
-import liggghts_harness as harness  # noqa: E402
-import moisture_scenes as ms  # noqa: E402
+sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
+from slaking_tools import harness  # noqa: E402
 
 WATER = "fix m all moisture D 1e-9 time_scale 1e6 coordination 6"
+SPACING = 0.999e-3  # hexagonal lattice of 1 mm disks: neighbours overlap by 1 um
 
 
 def wet_strengths():
@@ -47,15 +47,40 @@ VARIANTS = {
 
 def scene(n, steps, variant):
     water, soft = VARIANTS[variant]
-    pts = ms.hex_positions(n, n)
-    lo, hi = ms.box_of(pts, margin=10 * ms.D_P)
-    script = ms.bonded(2, pts, lo, hi, extra_props=wet_strengths() if soft else "")
-    return (script + water +
-            "variable vxr atom 0.01*sin(7919*x+104729*y)\n"
-            "variable vyr atom 0.01*sin(15485863*x+32452843*y+3)\n"
-            "velocity all set v_vxr v_vyr 0\n"
-            "fix integr all nve/sphere\nfix e2d all enforce2d\nthermo 1000\n"
-            f"run {steps}\n")
+    width, height = n * SPACING, n * SPACING * 3 ** 0.5 / 2
+    margin = 10e-3
+    props = "".join(f"fix {name} all property/global {name} peratomtypepair 1 {value}\n"
+                    for name, value in (("kn", 1e8), ("kt", 2.5e7), ("gamman", 0.0),
+                                        ("gammat", 0.0), ("coefficientFriction", 0.5),
+                                        ("bondTensileStrength", 100.0),
+                                        ("bondShearStrength", 50.0), ("rollingWidthRatio", 0.1)))
+    return f"""units si
+atom_style sphere
+atom_modify map array
+dimension 2
+boundary f f p
+newton off
+communicate single vel yes
+region box block {-margin} {width + margin} {-margin} {height + margin} -1e-3 1e-3 units box
+create_box 1 box
+lattice hex {SPACING}
+region block block 0 {width} 0 {height} -1e-3 1e-3 units box
+create_atoms 1 region block
+set atom * diameter 1e-3 density 2600
+neighbor 2e-4 bin
+neigh_modify delay 0
+{props}{wet_strengths() if soft else ""}pair_style gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width
+pair_coeff * *
+timestep 1e-6
+form_bonds
+{water}variable vxr atom 0.01*sin(7919*x+104729*y)
+variable vyr atom 0.01*sin(15485863*x+32452843*y+3)
+velocity all set v_vxr v_vyr 0
+fix integr all nve/sphere
+fix e2d all enforce2d
+thermo 1000
+run {steps}
+"""
 
 
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on")
@@ -83,7 +108,7 @@ def main():
             for v in names:
                 run = harness.run(scene(args.n, args.steps, v), Path(tmp) / f"{v}_{rep}")
                 times[v].append(loop_time(run))
-    result = {"particles": args.n * args.n, "steps": args.steps, "reps": args.reps,
+    result = {"lattice": f"{args.n} x {args.n} hexagonal cells", "steps": args.steps, "reps": args.reps,
               "median_loop_s": {v: statistics.median(t) for v, t in times.items()}}
     if "none" in times:
         result["median_ratio_to_none"] = {

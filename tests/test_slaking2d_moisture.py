@@ -27,7 +27,7 @@ def specimen(tmp_path_factory, liggghts_bin):
 
 
 def test_water_from_the_surface_drives_swelling_and_softening(tmp_path, liggghts_bin, specimen):
-    import liggghts_harness as harness
+    from slaking_tools import harness
     work = tmp_path / "slaking2d"
     work.mkdir()
     shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")
