@@ -64,7 +64,7 @@ communicate single vel yes
 region box block {-margin} {width + margin} {-margin} {height + margin} -1e-3 1e-3 units box
 create_box 1 box
 lattice hex {SPACING}
-region block block 0 {width} 0 {height} -1e-3 1e-3 units box
+region block block 0 {width} 0 {height} -1e-4 1e-4 units box
 create_atoms 1 region block
 set atom * diameter 1e-3 density 2600
 neighbor 2e-4 bin

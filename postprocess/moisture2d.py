@@ -47,7 +47,7 @@ def main(argv=None):
     f0 = frames[0]
     pad = 3e-3
     window = (f0["x"].min() - pad, f0["x"].max() + pad, f0["y"].min() - pad, f0["y"].max() + pad)
-    fig, axes = plt.subplots(2, n, figsize=(2.6 * n, 5.4), squeeze=False)
+    fig, axes = plt.subplots(2, n, figsize=(2.2 * n, 4.6), squeeze=False)
     for k, f in enumerate(frames):
         t_paper = f["timestep"] * args.dt * args.speedup
         theta = f["f_moistureTheta"]
@@ -64,7 +64,7 @@ def main(argv=None):
     fig.colorbar(disks, ax=axes[0].tolist(), shrink=0.8, label="theta")
     axes[1][0].set_ylabel("broken bonds (red)")
     out = args.out or str(Path(args.run_dir) / "water.png")
-    fig.savefig(out, dpi=80, bbox_inches="tight")
+    fig.savefig(out, dpi=55, bbox_inches="tight")
     print("wrote", out)
 
 
