@@ -36,9 +36,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
+#include "swell_schedule_kernel.h"
 
 namespace SlakingMoisture {
 
@@ -217,31 +217,12 @@ inline std::string validate_swelling(const SwellingLaw &law)
   return "";
 }
 
-// Two numbers a line, theta and strain; '#' starts a comment.
+// Two numbers a line, theta and strain; '#' starts a comment (the same
+// reader as fix swell/shrink's time-strain tables).
 inline std::string parse_swelling_table(const std::string &text, SwellingLaw &law)
 {
-  law.theta.clear();
-  law.strain.clear();
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    lineno++;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    std::istringstream words(line);
-    std::string w1, w2, extra;
-    if (!(words >> w1)) continue;
-    char *end1 = 0, *end2 = 0;
-    const bool two = static_cast<bool>(words >> w2) && !(words >> extra);
-    const double th = strtod(w1.c_str(), &end1);
-    const double e = two ? strtod(w2.c_str(), &end2) : 0.;
-    if (!two || *end1 != '\0' || *end2 != '\0')
-      return "swelling table line " + format_number(lineno) + " '" + line +
-             "': allowed is exactly two numbers, theta and strain";
-    law.theta.push_back(th);
-    law.strain.push_back(e);
-  }
+  const std::string msg = SwellShrink::parse_strain_table(text, law.theta, law.strain, 0, 0, "theta");
+  if (!msg.empty()) return "swelling " + msg;
   return validate_swelling(law);
 }
 

@@ -351,11 +351,14 @@ inline std::string validate_table(const std::vector<double> &time,
 
 /* Parses a table file's text: one "time strain" pair per line; '#' starts a
    comment; blank lines are skipped. Returns "" or a message naming the line.
-   lines and texts, when given, receive each data row's file line and text. */
+   lines and texts, when given, receive each data row's file line and text.
+   first_column names the first column in the messages (fix moisture's
+   swelling table reads "theta strain" with it). */
 inline std::string parse_strain_table(const std::string &text, std::vector<double> &time,
                                       std::vector<double> &strain,
                                       std::vector<int> *lines = 0,
-                                      std::vector<std::string> *texts = 0)
+                                      std::vector<std::string> *texts = 0,
+                                      const std::string &first_column = "time")
 {
   time.clear();
   strain.clear();
@@ -373,19 +376,20 @@ inline std::string parse_strain_table(const std::string &text, std::vector<doubl
     if (!(words >> w1)) continue;
     if (!(words >> w2) || (words >> extra))
       return "table line " + format_value(lineno) + " '" + line +
-             "': allowed is exactly two numbers, time and strain";
+             "': allowed is exactly two numbers, " + first_column + " and strain";
     char *end1 = 0, *end2 = 0;
     const double t = strtod(w1.c_str(), &end1);
     const double e = strtod(w2.c_str(), &end2);
     if (*end1 != '\0' || *end2 != '\0' || w1.empty() || w2.empty())
       return "table line " + format_value(lineno) + " '" + line +
-             "' is not two numbers (time strain)";
+             "' is not two numbers (" + first_column + " strain)";
     time.push_back(t);
     strain.push_back(e);
     if (lines) lines->push_back(lineno);
     if (texts) texts->push_back(w1 + " " + w2);
   }
-  if (time.empty()) return "table has no data rows: allowed is at least 2 rows (time strain)";
+  if (time.empty())
+    return "table has no data rows: allowed is at least 2 rows (" + first_column + " strain)";
   return "";
 }
 
