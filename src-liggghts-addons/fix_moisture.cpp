@@ -679,17 +679,21 @@ void FixMoisture::update_exposure(int phase)
   const long ncell = static_cast<long>(nx)*ny*nz;
   auto cell_of = [&](int ix, int iy, int iz) { return (static_cast<long>(iz)*ny + iy)*nx + ix; };
 
-  // cells a particle occupies: centres within r + s of its centre
-  std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
-  int lo[3], hi[3];
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+  // cells a particle occupies: centres within r + s of its centre (returned)
+  auto cell_range = [&](int i, int *lo, int *hi) {
     const double reach = radius[i] + s;
     for (int k = 0; k < 3; k++) {
       if (k >= dim) { lo[k] = hi[k] = 0; continue; }
       lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));
       hi[k] = std::min(n[k] - 1, static_cast<int>(std::floor((x[i][k] + reach - origin[k])/s)));
     }
+    return reach;
+  };
+  std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
+  int lo[3], hi[3];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double reach = cell_range(i, lo, hi);
     for (int iz = lo[2]; iz <= hi[2]; iz++)
       for (int iy = lo[1]; iy <= hi[1]; iy++)
         for (int ix = lo[0]; ix <= hi[0]; ix++) {
@@ -747,12 +751,7 @@ void FixMoisture::update_exposure(int phase)
   const double code = immersed ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double reach = radius[i] + s;
-    for (int k = 0; k < 3; k++) {
-      if (k >= dim) { lo[k] = hi[k] = 0; continue; }
-      lo[k] = std::max(0, static_cast<int>(std::floor((x[i][k] - reach - origin[k])/s)));
-      hi[k] = std::min(n[k] - 1, static_cast<int>(std::floor((x[i][k] + reach - origin[k])/s)));
-    }
+    const double reach = cell_range(i, lo, hi);
     bool hit = false;
     for (int iz = lo[2]; iz <= hi[2] && !hit; iz++)
       for (int iy = lo[1]; iy <= hi[1] && !hit; iy++)
