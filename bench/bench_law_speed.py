@@ -5,12 +5,17 @@ against YADE's CohFrictMat (issue 11). A benchmark, not a test: it records its f
     /usr/bin/python3 bench/bench_law_speed.py [--reps 3] [--steps 2000] [--dims 2d 3d]
         [--procs 1 2] [--yade-steps 200] [--before-binary PATH] [--out NAME]
 
-Scenes (made once, cached in --specimens):
+Scenes (made once, cached in --specimens). Each is a dense packing at rest for every
+contestant, so that stock does the contact work its users' packings make it do:
   2d: the dense 100 x 100 mm specimen of input-scripts/specimen (10,531 disks, D uniform
-      0.8-1.2 mm, porosity 0.17, seed 1) resting on a floor wall under gravity;
-  3d: a simple-cubic block of 25^3 = 15,625 spheres (d 2 mm, neighbours overlapping by
-      1e-4 d) falling freely under gravity (no floor: YADE's wall contacts cannot carry its
-      cohesive law); YADE runs the same block.
+      0.8-1.2 mm, porosity 0.17, seed 1) under gravity on a floor, between two side walls at
+      its edges. Without the side walls an unbonded square slumps like a sand pile: stock's
+      contacts fall from 17,330 to 6,600 within 1,000 steps and stay near 8,000, so stock
+      plain timed half the contact work of the bonded specimen;
+  3d: a simple-cubic block of 25^3 = 15,625 spheres (d 2 mm) filling a periodic box, its
+      neighbours overlapping by 1e-4 d, no gravity: 46,875 contacts (bonds) that stay
+      loaded and at rest for every contestant (a free block springs apart without bonds).
+      YADE runs the same periodic block.
 Springs as the paper (Sec. 4 and 5): kn 1e8 (2D) / 1e7 (3D) N/m, kt = kn/4, dt 5e-7 / 2e-7 s,
 damping ratio 0.05, mu 0.5; t_mu = 100 N, c_mu = 0 (2D) / 50 N (3D), b = 0.1: every bond stays intact in the timed run
 (checked: intact = formed at the end, else the run is rejected).
@@ -46,7 +51,7 @@ sys.path.insert(0, str(REPO))  # the repository root: slaking_tools
 sys.path.insert(0, str(REPO / "bench"))
 from slaking_tools import harness  # noqa: E402
 from slaking_tools.logs import last_loop_time  # noqa: E402
-from bench_throughput import floor_level, specimen  # noqa: E402
+from bench_throughput import specimen, specimen_edges  # noqa: E402
 
 D = {"2d": 1e-3, "3d": 2e-3}
 KN = {"2d": 1e8, "3d": 1e7}
@@ -73,19 +78,19 @@ def scene(dim, data, steps, law, bonds):
     gt = 2 * 0.05 * (kn / 4 / m_star) ** 0.5
     lines = ["units si", "atom_style sphere", "atom_modify map array",
              f"dimension {2 if dim == '2d' else 3}",
-             "boundary m m p" if dim == "2d" else "boundary m m m",
+             "boundary m m p" if dim == "2d" else "boundary p p p",
              "newton off", "communicate single vel yes"]
     if dim == "2d":
         lines += [f"read_data {data}", f"set group all density {RHO}"]
-        floor = f"yplane {floor_level(data)!r}"
+        left, right, low = specimen_edges(data)
+        walls = [f"yplane {low!r}", f"xplane {left!r}", f"xplane {right!r}"]
         gravity = "0.0 -1.0 0.0"
     else:
         a = d * (1 - 1e-4)
-        lines += [f"lattice sc {a!r}", f"region box block 0 {N3D} 0 {N3D} -1 {N3D} units lattice",
-                  "create_box 1 box", f"region blk block 0 {N3D - 0.5} 0 {N3D - 0.5} 0 {N3D - 0.5} units lattice",
-                  "create_atoms 1 region blk", f"set group all diameter {d!r} density {RHO}"]
-        floor = None  # free fall: YADE's wall contacts have no ScGeom6D for the cohesive law
-        gravity = "0.0 0.0 -1.0"
+        lines += [f"lattice sc {a!r} origin 0.5 0.5 0.5",
+                  f"region box block 0 {N3D} 0 {N3D} 0 {N3D} units lattice",
+                  "create_box 1 box", "create_atoms 1 box", f"set group all diameter {d!r} density {RHO}"]
+        walls, gravity = [], None
     lines += [
         f"neighbor {0.1 * d!r} bin", "neigh_modify delay 0", f"timestep {DT[dim]}",
         f"fix p_kn all property/global kn peratomtypepair 1 {kn}",
@@ -101,14 +106,20 @@ def scene(dim, data, steps, law, bonds):
         "fix p_ced all property/global cohesionEnergyDensity peratomtypepair 1 1e5",
         f"pair_style gran model hooke/stiffness {LAWS[law]}", "pair_coeff * *",
     ]
-    if floor:
-        lines.append(f"fix floor all wall/gran model hooke/stiffness tangential history primitive type 1 {floor}")
-    lines += ["fix integrate all nve/sphere", f"fix weight all gravity 9.81 vector {gravity}"]
+    for w, plane in enumerate(walls):
+        lines.append(f"fix wall{w} all wall/gran model hooke/stiffness tangential history primitive type 1 {plane}")
+    lines.append("fix integrate all nve/sphere")
+    if gravity:
+        lines.append(f"fix weight all gravity 9.81 vector {gravity}")
     if dim == "2d":
         lines.append("fix flat all enforce2d")
+    # pairs in contact, at the start and the end: the work each contestant does per step
+    lines += ["compute touching all contact/atom", "compute pairs all reduce sum c_touching"]
     if bonds:
         lines += ["form_bonds", "compute bs all bond/stats",
-                  "thermo_style custom step atoms ke c_bs[1] c_bs[6]"]
+                  "thermo_style custom step atoms ke c_pairs c_bs[1] c_bs[6]"]
+    else:
+        lines.append("thermo_style custom step atoms ke c_pairs")
     lines += [f"thermo {steps}", f"run {steps}"]
     return "\n".join(lines) + "\n"
 
@@ -135,17 +146,20 @@ def child_cpu_seconds():
 
 
 def run_liggghts(c, workdir, nprocs):
-    """(loop seconds, steps, atoms, CPU seconds of the whole process tree)."""
+    """(loop seconds, steps, atoms, CPU seconds of the whole process tree, pairs in contact
+    at the start and the end of the timed run, and intact bonds)."""
     cpu0 = child_cpu_seconds()
     run = harness.run(c["text"], workdir, nprocs=nprocs, binary=c.get("binary") or harness.OUR_BINARY)
     cpu = child_cpu_seconds() - cpu0
     loop = last_loop_time(run.output)
+    last = run.last_thermo()
+    work = {"pairs_touching_start": int(last["pairs"][0] / 2), "pairs_touching_end": int(last["pairs"][-1] / 2)}
     if c.get("bonds"):
-        last = run.last_thermo()
         intact, formed = last["bs[1]"][-1], last["bs[6]"][-1]
         if not intact == formed > 0:
             raise SystemExit(f"{workdir}: {intact} bonds intact of {formed} formed: not all intact")
-    return loop.seconds, loop.steps, loop.atoms, cpu
+        work["bonds_intact"] = int(intact)
+    return loop.seconds, loop.steps, loop.atoms, cpu, work
 
 
 YADE_SCRIPT = """
@@ -154,19 +168,21 @@ from yade import utils
 n, d, steps = {n}, {d!r}, {steps}
 r = d / 2
 a = d * (1 - 1e-4)
+O.periodic = True
+O.cell.hSize = Matrix3(n * a, 0, 0, 0, n * a, 0, 0, 0, n * a)
 O.materials.append(CohFrictMat(young={young!r}, poisson=0.25, density={rho}, frictionAngle=0.4636,
     normalCohesion={ncoh!r}, shearCohesion={scoh!r}, momentRotationLaw=True, isCohesive=True, etaRoll=0.1))
 for i in range(n):
     for j in range(n):
         for k in range(n):
-            O.bodies.append(utils.sphere((i * a, j * a, k * a), r))
+            O.bodies.append(utils.sphere(((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), r))
 O.engines = [
     ForceResetter(),
     InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist={skin!r}),
     InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()],
                     [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)],
                     [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=True)]),
-    NewtonIntegrator(damping=0.0, gravity=(0, 0, -9.81)),
+    NewtonIntegrator(damping=0.0, gravity=(0, 0, 0)),
 ]
 O.dt = {dt!r}
 O.run(10, True)
@@ -229,11 +245,13 @@ def main():
                 label = f"{dim}_np{nprocs}"
                 runs = {name: [] for name in cs}
                 cpu = {name: [] for name in cs}
+                work = {}
                 for rep in range(args.reps):
                     for name, c in cs.items():
-                        sec, steps, atoms, cpu_s = run_liggghts(c, Path(tmp) / f"{label}_{name}_{rep}", nprocs)
+                        sec, steps, atoms, cpu_s, w = run_liggghts(c, Path(tmp) / f"{label}_{name}_{rep}", nprocs)
                         runs[name].append(sec)
                         cpu[name].append(cpu_s)
+                        work[name] = w
                         print(f"[{label}] rep {rep + 1}/{args.reps} {name:20s} {sec:8.3f} s "
                               f"{atoms * steps / sec / nprocs:.3g} particle-steps/s/core "
                               f"(load {os.getloadavg()[0]:.1f})", flush=True)
@@ -249,19 +267,22 @@ def main():
                     ratios = [s / r for s, r in zip(secs, ref)]
                     cpu_ratios = ([c / r for c, r in zip(cpu[name], cpu["stock_debian"])]
                                   if name in cpu else None)
-                    summary[name] = {"seconds": secs, "cpu_seconds_whole_run": cpu.get(name),
+                    summary[name] = {"seconds": secs, "cpu_seconds_whole_run": cpu.get(name), "work": work.get(name),
                                      "cpu_time_over_stock_plain": cpu_ratios and statistics.median(cpu_ratios),
                                      "particle_steps_per_s_per_core": atoms * args.steps / statistics.median(secs) / nprocs,
                                      "time_over_stock_plain": {"median": statistics.median(ratios),
                                                                "min": min(ratios), "max": max(ratios)}}
                 record["runs"][label] = {"atoms": atoms, "procs": nprocs, "contestants": summary}
                 print(f"\n{label}: {atoms} particles, {args.steps} steps, {nprocs} rank(s)")
-                print("| contestant | particle-steps/s/core | loop time / Debian stock plain: median (min..max) | CPU time of the whole run / Debian stock plain |")
-                print("| --- | --- | --- | --- |")
+                print("| contestant | pairs in contact, start / end | intact bonds | particle-steps/s/core | "
+                      "loop time / Debian stock plain: median (min..max) | CPU time of the whole run / Debian stock plain |")
+                print("| --- | --- | --- | --- | --- | --- |")
                 for name, s in summary.items():
                     r = s["time_over_stock_plain"]
                     c = s["cpu_time_over_stock_plain"]
-                    print(f"| {name} | {s['particle_steps_per_s_per_core']:.3g} | "
+                    w = s["work"] or {}
+                    pairs = f"{w['pairs_touching_start']} / {w['pairs_touching_end']}" if w else "-"
+                    print(f"| {name} | {pairs} | {w.get('bonds_intact', '-')} | {s['particle_steps_per_s_per_core']:.3g} | "
                           f"{r['median']:.2f} ({r['min']:.2f}..{r['max']:.2f}) | "
                           f"{'-' if c is None else f'{c:.2f}'} |")
                 print(flush=True)

@@ -60,17 +60,23 @@ def specimen(dim, directory):
     return data
 
 
-def floor_level(data):
-    """Lowest disk/sphere edge (y - r) in a data file: where the floor wall goes."""
+def specimen_edges(data):
+    """Outermost disk/sphere edges in a data file: min(x - r), max(x + r), min(y - r)."""
     lines = data.read_text().splitlines()
     start = lines.index("Atoms") + 2
-    low = 1e300
+    left, right, low = 1e300, -1e300, 1e300
     for line in lines[start:]:
         cols = line.split()
         if len(cols) < 7:
             break
-        low = min(low, float(cols[5]) - 0.5 * float(cols[2]))
-    return low
+        r, x, y = 0.5 * float(cols[2]), float(cols[4]), float(cols[5])
+        left, right, low = min(left, x - r), max(right, x + r), min(low, y - r)
+    return left, right, low
+
+
+def floor_level(data):
+    """Lowest disk/sphere edge (y - r) in a data file: where the floor wall goes."""
+    return specimen_edges(data)[2]
 
 
 PROPERTIES = """fix p_kn  all property/global kn peratomtypepair 1 1e8

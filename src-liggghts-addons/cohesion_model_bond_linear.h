@@ -188,22 +188,6 @@ namespace ContactModels {
         }
       connect_water(registry);
 
-      // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
-      // factor 2 leaves room for particles shrinking during a run. Bonds are
-      // checked against it when they form and at each run's setup (check_reach).
-      // A reach beyond half the smallest radius (huge t_mu/kn) is not
-      // registered: it would blow the neighbour cutoff up to the box size;
-      // such bonds check their actual gap instead. A tiny reach (t_mu -> 0)
-      // gets a margin: a pair that jumps from overlap past the covered gap in
-      // one step is never seen at a gap, so its bond would vanish without
-      // being counted as broken (check_step guards it).
-      double rmin_local = 1e300, rmin = 1e300;
-      for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
-      MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
-      if (rmin < 1e300 && rmin > 0.)
-        neighbor->register_contact_dist_factor(
-            1. + 2.*std::max(std::min(max_reach, 0.5*rmin), MIN_REACH_MARGIN*rmin)/(2.*rmin));
-
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
           "cohesion bond/linear", false));
@@ -220,6 +204,26 @@ namespace ContactModels {
       radii_can_change = false;
       for (int f = 0; f < modify->nfix; f++)
         if (modify->fix[f]->rad_mass_vary_flag) radii_can_change = true;
+
+      // With no bond in the system and none to form, nothing acts at a gap:
+      // register nothing, and the neighbour lists stay stock's.
+      if (!forming && !bonds_exist()) return;
+
+      // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
+      // factor 2 leaves room for particles shrinking during a run. Bonds are
+      // checked against it when they form and at each run's setup (check_reach).
+      // A reach beyond half the smallest radius (huge t_mu/kn) is not
+      // registered: it would blow the neighbour cutoff up to the box size;
+      // such bonds check their actual gap instead. A tiny reach (t_mu -> 0)
+      // gets a margin: a pair that jumps from overlap past the covered gap in
+      // one step is never seen at a gap, so its bond would vanish without
+      // being counted as broken (check_step guards it).
+      double rmin_local = 1e300, rmin = 1e300;
+      for (int i = 0; i < atom->nlocal; i++) rmin_local = std::min(rmin_local, atom->radius[i]);
+      MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
+      if (rmin < 1e300 && rmin > 0.)
+        neighbor->register_contact_dist_factor(
+            1. + 2.*std::max(std::min(max_reach, 0.5*rmin), MIN_REACH_MARGIN*rmin)/(2.*rmin));
     }
 
     void beginPass(SurfacesIntersectData&, ForceData&, ForceData&)
@@ -481,6 +485,19 @@ namespace ContactModels {
       const bool down = ph[i] == SwellShrink::SHRINKING || ph[j] == SwellShrink::SHRINKING;
       return up && !down ? SwellShrink::SWELLING : down && !up ? SwellShrink::SHRINKING
                                                                  : SwellShrink::NOT_STARTED;
+    }
+
+    // Intact bonds anywhere: each formation and each break is counted once, on
+    // one atom, in bondEvents, which migrates with atoms and is in restarts.
+    bool bonds_exist() const
+    {
+      double formed_minus_broken = 0., total = 0.;
+      double * const * const events = fix_events->array_atom;
+      for (int i = 0; i < atom->nlocal; i++)
+        formed_minus_broken += events[i][SlakingBond::EVENT_FORMED]
+            - events[i][SlakingBond::EVENT_BROKEN_TENSION] - events[i][SlakingBond::EVENT_BROKEN_SHEAR];
+      MPI_Allreduce(&formed_minus_broken, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+      return total > 0.5;
     }
 
     static SlakingBond::BondMemory memory(const double *hist, const double *shear)

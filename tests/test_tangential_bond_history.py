@@ -243,3 +243,63 @@ def test_combination_that_cannot_work_is_a_clear_error(run_liggghts, name, edit,
     assert msg, run.output[-2000:]
     for w in words:
         assert w in msg, msg
+
+
+# ------------------------------------------- no bond: stock's neighbour lists
+
+
+def neighbour_script(law, cdf=None, form=False, restart_in=None, restart_out=None):
+    """The 4 x 4 x 4 lattice of sliding_script, set up once (run 0): its neighbour count
+    is all it reports. The skin, 0.4 mm, puts the diagonal neighbours (1.414 mm) just
+    beyond stock's cutoff (1.4 mm) and within that of a contact distance factor 1.05."""
+    n, a = 4, D - 5e-8
+    neigh = "delay 0" + (f" contact_distance_factor {cdf}" if cdf else "")
+    if restart_in:
+        start = f"read_restart {restart_in}\n"
+    else:
+        start = f"""region box block 0 {n * a!r} 0 {n * a!r} 0 {3 * n * D} units box
+create_box 1 box
+lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {a!r} basis 0.5 0.5 {(0.5 * D - 5e-8) / a!r}
+create_atoms 1 region box
+set atom * diameter {D} density {sc.RHO}
+"""
+    return f"""units si
+atom_style sphere
+atom_modify map array
+boundary p p f
+newton off
+communicate single vel yes
+{start}neighbor 4e-4 bin
+neigh_modify {neigh}
+{sc.properties()}{law}fix integr all nve/sphere
+{"form_bonds" if form else ""}
+run 0
+{f"write_restart {restart_out}" if restart_out else ""}
+"""
+
+
+def neighbour_count(run):
+    return int(run.log.rsplit("Total # of neighbors = ", 1)[1].split()[0])
+
+
+def test_bond_model_without_bonds_keeps_stock_neighbour_lists(run_liggghts):
+    """With no bond in the system and none to form, bond/linear registers no contact distance
+    factor: the neighbour list is stock's, entry for entry in number. Once bonds exist
+    (formed, or read from a restart) it registers 1 + max(min(t_mu/kn, R/2), R/20)/R =
+    1.05 here (t_mu/kn = 1e-6 m, R = 0.5 mm), and the list is that of stock with
+    contact_distance_factor 1.05."""
+    bond = sc.pair_style(rolling="off")
+    stock = sc.pair_style("off", "off")
+    plain = neighbour_count(run_liggghts(neighbour_script(stock), subdir="stock"))
+    unbonded = neighbour_count(run_liggghts(neighbour_script(bond), subdir="unbonded"))
+    assert unbonded == plain
+    reach = max(min(100.0 / sc.KN, D / 4), D / 40)
+    cdf = 1 + reach / (D / 2)
+    widened = neighbour_count(run_liggghts(neighbour_script(stock, cdf=repr(cdf)), subdir="wide"))
+    assert widened > plain
+    formed = run_liggghts(neighbour_script(bond, form=True, restart_out="bonded.restart"),
+                          subdir="formed")
+    assert neighbour_count(formed) == widened
+    restarted = run_liggghts(neighbour_script(bond, restart_in=formed.workdir / "bonded.restart"),
+                             subdir="restarted")
+    assert neighbour_count(restarted) == widened
