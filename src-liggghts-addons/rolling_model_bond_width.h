@@ -23,6 +23,7 @@ ROLLING_MODEL(ROLLING_BOND_WIDTH,bond/width,21)
 #include "rolling_model_base.h"
 #include <cmath>
 #include <cstdio>
+#include <vector>
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
@@ -52,8 +53,8 @@ namespace ContactModels {
   class RollingModel<ROLLING_BOND_WIDTH> : public RollingModelBase {
   public:
     RollingModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
-      RollingModelBase(lmp, hsetup, c), cmb(c), bond_offset(-1),
-      width_ratio(NULL), stiffness_override(NULL), damping(NULL), k_n(NULL)
+      RollingModelBase(lmp, hsetup, c), cmb(c), bond_offset(-1), planar(false),
+      width_ratio(NULL), k_n(NULL), stiffness_override(NULL), damping(NULL), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("rolling_moment_x", "1");
       hsetup->add_history_value("rolling_moment_y", "1");
@@ -91,6 +92,18 @@ namespace ContactModels {
         registry.connect("rollingViscousDamping", damping, "rolling_friction bond/width");
         check_matrix("rollingViscousDamping", damping, ntypes, false, " N*m*s/rad");
       }
+
+      ntypes_1 = ntypes + 1;
+      type_pairs.assign(ntypes_1*ntypes_1, TypePair());
+      for (int a = 1; a <= ntypes; a++)
+        for (int b = 1; b <= ntypes; b++) {
+          TypePair &t = type_pairs[a*ntypes_1 + b];
+          t.width_ratio = width_ratio[a][b];
+          t.kn = k_n[a][b]/force->nktv2p;
+          t.stiffness_override = stiffness_override ? stiffness_override[a][b] : 0.;
+          t.damping = damping ? damping[a][b] : 0.;
+        }
+      planar = domain->dimension == 2;
     }
 
     void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
@@ -132,10 +145,19 @@ namespace ContactModels {
     ContactModelBase *cmb;
     int history_offset;
     int bond_offset;
-    double **width_ratio;
-    double **stiffness_override;
-    double **damping;
-    double **k_n;
+    bool planar;  // dimension 2: the moment has its z component alone
+    // the registry's properties (it updates these pointers); read into type_pairs
+    double **width_ratio, **k_n, **stiffness_override, **damping;
+
+    // A type pair's rolling parameters, gathered at each run's init.
+    struct TypePair {
+      double width_ratio;         // b
+      double kn;                  // N/m, for the default rolling stiffness
+      double stiffness_override;  // N*m/rad; 0: the default kn*w^2/12 (2D) or /16 (3D)
+      double damping;             // N*m*s/rad
+    };
+    std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
+    int ntypes_1;
 
     const double *bond_hist(const double *hist) const { return &hist[bond_offset]; }
 
@@ -161,35 +183,41 @@ namespace ContactModels {
               ForceData & i_forces, ForceData & j_forces)
     {
       const int i = d.i, j = d.j;
-      const int itype = d.itype, jtype = d.jtype;
-      const int dim = domain->dimension;
+      const TypePair &t = type_pairs[d.itype*ntypes_1 + d.jtype];
       const double dbar = SlakingRolling::mean_diameter(2.*d.radi, 2.*d.radj, d.is_wall);
-      const double w = SlakingRolling::virtual_width(width_ratio[itype][jtype], dbar);
-      const double kn = k_n[itype][jtype]/force->nktv2p;
-      const double k_roll = stiffness_override ? stiffness_override[itype][jtype]
-                                               : SlakingRolling::default_rolling_stiffness(kn, w, dim);
-      const double c_roll = damping ? damping[itype][jtype] : 0.;
-
-      const double * const wi = atom->omega[i];
-      double rate[3] = { wi[0], wi[1], wi[2] };
-      if (!d.is_wall)
-        for (int k = 0; k < 3; k++) rate[k] -= atom->omega[j][k];
-      if (dim == 2) rate[0] = rate[1] = 0.;  // only the out-of-plane component acts
+      const double w = SlakingRolling::virtual_width(t.width_ratio, dbar);
+      const double k_roll = t.stiffness_override > 0. ? t.stiffness_override
+                          : SlakingRolling::default_rolling_stiffness(t.kn, w, planar ? 2 : 3);
+      const double limit = SlakingRolling::moment_limit(w, fn_eff);
+      const double area_ratio = d.is_wall ? d.area_ratio : 1.;
 
       // no increment in passes that may not change state (setup, compute
       // pair/gran/local): they reproduce the moment of the last step
       const bool update_history = d.computeflag && d.shearupdate;
+      const double dt = update_history ? update->dt : 0.;
       double * const moment = &d.contact_history[history_offset];
+      const double * const wi = atom->omega[i];
+      const double * const wj = d.is_wall ? NULL : atom->omega[j];
+
+      if (planar) {
+        const double rate = wj ? wi[2] - wj[2] : wi[2];
+        const SlakingRolling::PlanarRollingStep s = SlakingRolling::rolling_step_planar(
+            moment[2], rate, dt, k_roll, limit, t.damping);
+        if (update_history) moment[2] = s.moment;
+        i_forces.delta_torque[2] -= s.total*area_ratio;
+        if (wj) j_forces.delta_torque[2] += s.total;
+        return;
+      }
+      double rate[3] = { wi[0], wi[1], wi[2] };
+      if (wj)
+        for (int k = 0; k < 3; k++) rate[k] -= wj[k];
       const SlakingRolling::RollingStep s = SlakingRolling::rolling_step(
-          moment, en, rate, update_history ? update->dt : 0., k_roll,
-          SlakingRolling::moment_limit(w, fn_eff), c_roll);
+          moment, en, rate, dt, k_roll, limit, t.damping);
       if (update_history)
         for (int k = 0; k < 3; k++) moment[k] = s.moment[k];
-
-      const double area_ratio = d.is_wall ? d.area_ratio : 1.;
       for (int k = 0; k < 3; k++) {
         i_forces.delta_torque[k] -= s.total[k]*area_ratio;
-        if (!d.is_wall) j_forces.delta_torque[k] += s.total[k];
+        if (wj) j_forces.delta_torque[k] += s.total[k];
       }
     }
   };

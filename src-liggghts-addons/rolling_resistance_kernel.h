@@ -77,24 +77,48 @@ inline RollingStep rolling_step(const double moment_old[3], const double normal[
     rate_t[k] = rolling_rate[k] - wn*normal[k];
     s.moment[k] = moment_old[k] - mn*normal[k] + k_roll*dt*rate_t[k];
   }
-  const double mag = std::sqrt(s.moment[0]*s.moment[0] + s.moment[1]*s.moment[1] +
-                               s.moment[2]*s.moment[2]);
-  s.capped = mag > limit;
+  // the cap decided on squares: only a capped moment needs its magnitude
+  const double mag_sq = s.moment[0]*s.moment[0] + s.moment[1]*s.moment[1] +
+                        s.moment[2]*s.moment[2];
+  s.capped = mag_sq > limit*limit;
   if (s.capped) {
-    const double scale = mag > 0. ? limit/mag : 0.;
+    const double scale = limit/std::sqrt(mag_sq);
     for (int k = 0; k < 3; k++) s.moment[k] *= scale;
   }
   for (int k = 0; k < 3; k++)
     s.total[k] = s.capped ? s.moment[k] : s.moment[k] + damping*rate_t[k];
   if (!s.capped && damping > 0.) {
     // damping may not push the total past the cap either
-    const double tmag = std::sqrt(s.total[0]*s.total[0] + s.total[1]*s.total[1] +
-                                  s.total[2]*s.total[2]);
-    if (tmag > limit) {
-      const double scale = limit/tmag;
+    const double tmag_sq = s.total[0]*s.total[0] + s.total[1]*s.total[1] +
+                           s.total[2]*s.total[2];
+    if (tmag_sq > limit*limit) {
+      const double scale = limit/std::sqrt(tmag_sq);
       for (int k = 0; k < 3; k++) s.total[k] *= scale;
     }
   }
+  return s;
+}
+
+// The planar case (dimension 2): the normal lies in the plane and only the
+// out-of-plane spin rolls, so the moment has its z component alone. The
+// same step as rolling_step on that component, bit for bit (the same
+// squares decide the cap; sqrt(m*m) is |m| exactly), without the 3D work.
+struct PlanarRollingStep {
+  double moment;  // updated elastic moment about z
+  double total;   // spring plus damping
+  bool capped;
+};
+
+inline PlanarRollingStep rolling_step_planar(double moment_old, double rolling_rate, double dt,
+                                             double k_roll, double limit, double damping)
+{
+  PlanarRollingStep s;
+  s.moment = moment_old + k_roll*dt*rolling_rate;
+  s.capped = s.moment*s.moment > limit*limit;
+  if (s.capped) s.moment *= limit/std::fabs(s.moment);
+  s.total = s.capped ? s.moment : s.moment + damping*rolling_rate;
+  if (!s.capped && damping > 0. && s.total*s.total > limit*limit)
+    s.total *= limit/std::fabs(s.total);
   return s;
 }
 

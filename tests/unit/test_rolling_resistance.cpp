@@ -113,3 +113,34 @@ TEST(RollingResistance, DampingOnlyBelowCap)
   s = rolling_step(m0, n, rate, 1e-6, 1., 0.1, 0.5);
   EXPECT_NEAR(s.total[2], 0.1, 1e-15);
 }
+
+// The planar step is the 3D step on a normal in the xy plane with spin about z
+// only, bit for bit: elastic, capped, damped and damping-clipped, both signs.
+TEST(RollingResistance, PlanarStepIsTheThreeDimensionalStepBitForBit)
+{
+  const double angles[3] = {0.3, 2.1, -1.2};
+  const double moments[4] = {0., 3e-5, -7e-5, 2e-4};
+  const double rates[4] = {0., 12.5, -40., 900.};
+  const double limits[3] = {0., 5e-5, 1e-3};
+  const double dampings[2] = {0., 2e-7};
+  int capped = 0, uncapped = 0;
+  for (double a : angles)
+    for (double m : moments)
+      for (double w : rates)
+        for (double limit : limits)
+          for (double c : dampings) {
+            const double n[3] = {std::cos(a), std::sin(a), 0.};
+            const double m3[3] = {0., 0., m};
+            const double w3[3] = {0., 0., w};
+            const RollingStep s = rolling_step(m3, n, w3, 2e-7, 0.8, limit, c);
+            const PlanarRollingStep p = rolling_step_planar(m, w, 2e-7, 0.8, limit, c);
+            EXPECT_EQ(p.moment, s.moment[2]);
+            EXPECT_EQ(p.total, s.total[2]);
+            EXPECT_EQ(p.capped, s.capped);
+            EXPECT_EQ(s.moment[0], 0.);
+            EXPECT_EQ(s.moment[1], 0.);
+            (s.capped ? capped : uncapped)++;
+          }
+  EXPECT_GT(capped, 10);
+  EXPECT_GT(uncapped, 10);
+}
