@@ -54,31 +54,36 @@ struct BondStepResult {
                             // compression, capped at the Coulomb limit mu*fn_elastic
 };
 
+// DIM 3, or 2 for a planar pair (normal, spring and relative velocity in the
+// xy plane, z components zero): the same arithmetic on the first DIM
+// components, so a planar step equals the 3D step on zero z components bit
+// for bit (tests/unit/test_bond_step.cpp), without the z work.
+
 // Incremental shear spring: add this step's tangential displacement, then
 // rotate the spring into the current tangent plane (as tangential history).
+template<int DIM = 3>
 inline void advance_shear_spring(double *shear, const double *vt, const double *en, double dt)
 {
-  shear[0] += vt[0]*dt;
-  shear[1] += vt[1]*dt;
-  shear[2] += vt[2]*dt;
-  const double normal_part = shear[0]*en[0] + shear[1]*en[1] + shear[2]*en[2];
-  shear[0] -= normal_part*en[0];
-  shear[1] -= normal_part*en[1];
-  shear[2] -= normal_part*en[2];
+  for (int c = 0; c < DIM; c++) shear[c] += vt[c]*dt;
+  double normal_part = shear[0]*en[0] + shear[1]*en[1];
+  if (DIM == 3) normal_part += shear[2]*en[2];
+  for (int c = 0; c < DIM; c++) shear[c] -= normal_part*en[c];
 }
 
 // One step of an intact bond. A break drops every force to zero, except a
 // shear break in compression: Fn stays and the spring is capped at the
 // Coulomb limit, from which an ordinary frictional contact goes on.
+template<int DIM = 3>
 inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const BondKinematics &k)
 {
   BondStepResult r;
   for (int c = 0; c < 3; c++) r.shear[c] = m.shear[c];
-  if (k.dt > 0.) advance_shear_spring(r.shear, k.vt, k.en, k.dt);
+  if (k.dt > 0.) advance_shear_spring<DIM>(r.shear, k.vt, k.en, k.dt);
 
   r.fn_elastic = p.kn*(k.overlap - m.ref_overlap);
   r.fn_damping = -k.gamma_n*k.vn;
-  const double spring_sq = r.shear[0]*r.shear[0] + r.shear[1]*r.shear[1] + r.shear[2]*r.shear[2];
+  double spring_sq = r.shear[0]*r.shear[0] + r.shear[1]*r.shear[1];
+  if (DIM == 3) spring_sq += r.shear[2]*r.shear[2];
   // Most bonds are well inside the envelope: decide that on squares, with
   // no square root in the way; only a bond at its limit needs |Ft| itself.
   const double limit = shear_limit(p.envelope, r.fn_elastic);
@@ -92,11 +97,11 @@ inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const 
   }
   r.state = v.state;
   if (v.shear_scale != 1.)
-    for (int c = 0; c < 3; c++) r.shear[c] *= v.shear_scale;
+    for (int c = 0; c < DIM; c++) r.shear[c] *= v.shear_scale;
 
+  r.ft[0] = r.ft[1] = r.ft[2] = 0.;
   if (v.state != BOND_INTACT) {
     r.fn_damping = 0.;
-    r.ft[0] = r.ft[1] = r.ft[2] = 0.;
     if (v.normal_scale == 0.) {
       r.fn_elastic = 0.;
       r.shear[0] = r.shear[1] = r.shear[2] = 0.;
@@ -104,7 +109,7 @@ inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const 
     return r;
   }
   const double minus_kt = -p.kt;
-  for (int c = 0; c < 3; c++) r.ft[c] = minus_kt*r.shear[c] - k.gamma_t*k.vt[c];
+  for (int c = 0; c < DIM; c++) r.ft[c] = minus_kt*r.shear[c] - k.gamma_t*k.vt[c];
   return r;
 }
 

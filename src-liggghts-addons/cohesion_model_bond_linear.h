@@ -87,6 +87,7 @@ namespace ContactModels {
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL),
       envelope_cutoff(false), envelope_slip(false), gap_tolerance(0.),
       absolute_damping(false), tangential_damping(true), forming(false), radii_can_change(false),
+      planar(false),
       reach_factor(0.),
       fix_events(NULL), fix_phase(NULL), fix_theta(NULL), fix_water_phase(NULL), softening(false),
       ntypes_1(0)
@@ -204,6 +205,8 @@ namespace ContactModels {
       radii_can_change = false;
       for (int f = 0; f < modify->nfix; f++)
         if (modify->fix[f]->rad_mass_vary_flag) radii_can_change = true;
+      // enforce2d keeps z of x and v, and x and y of omega, at zero
+      planar = domain->dimension == 2 && modify->find_fix_style("enforce2d", 0);
 
       // With no bond in the system and none to form, nothing acts at a gap:
       // register nothing, and the neighbour lists stay stock's.
@@ -242,8 +245,10 @@ namespace ContactModels {
       if (sidata.is_wall || !sidata.contact_history) return;
       const double state = sidata.contact_history[history_offset];
       if (state == SlakingBond::BOND_INTACT ||
-          (state == SlakingBond::BOND_NONE && forming_now(sidata)))
-        bonded_intersect(sidata, i_forces, j_forces);
+          (state == SlakingBond::BOND_NONE && forming_now(sidata))) {
+        if (planar) bonded_intersect<2>(sidata, i_forces, j_forces);
+        else bonded_intersect<3>(sidata, i_forces, j_forces);
+      }
     }
 
     // Surfaces apart, within the contact distance: only bonds act here.
@@ -253,7 +258,8 @@ namespace ContactModels {
       const double state = scdata.contact_history[history_offset];
       if (state == SlakingBond::BOND_INTACT ||
           (state == SlakingBond::BOND_NONE && forming_now(scdata))) {
-        bonded_close(scdata, i_forces, j_forces);
+        if (planar) bonded_close<2>(scdata, i_forces, j_forces);
+        else bonded_close<3>(scdata, i_forces, j_forces);
       } else if (state != SlakingBond::BOND_NONE && scdata.contact_flags) {
         *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
       }
@@ -262,7 +268,8 @@ namespace ContactModels {
   private:
     // The normal model has applied kn*overlap - gamman*vn with this pair's
     // sidata.gammat-style damping: the bond adds its reference pre-load, its
-    // shear spring and the tangential damping.
+    // shear spring and the tangential damping. DIM 2: a planar pair (see planar).
+    template<int DIM>
     __attribute__((noinline))
     void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
@@ -284,7 +291,7 @@ namespace ContactModels {
       k.gamma_t = sidata.gammat;
       k.dt = update_history ? update->dt : 0.;
       const SlakingBond::BondMemory m = memory(hist, shear);
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step(bond, m, k);
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, m, k);
       if (!update_history || radii_can_change) check_reach(sidata, hist, t, 0.);
 
       // a gap bond is stress-free at its reference: add the pre-load difference
@@ -299,7 +306,7 @@ namespace ContactModels {
           record_break(sidata, hist, r.state, theta);
         }
         const double no_shear[3] = { 0., 0., 0. };
-        apply(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
+        apply<DIM>(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
         return;
       }
       if (sidata.computeflag) check_step(sidata, -k.overlap, k.vn);
@@ -307,11 +314,12 @@ namespace ContactModels {
         for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
       hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-      apply(sidata.en, fn_reference, r.ft, sidata.cri, sidata.crj, i_forces, j_forces);
+      apply<DIM>(sidata.en, fn_reference, r.ft, sidata.cri, sidata.crj, i_forces, j_forces);
     }
 
     // an intact bond at a gap, or an unbonded pair while form_bonds runs:
     // the bond is the only force, normal and tangential, elastic and viscous
+    template<int DIM>
     __attribute__((noinline))
     void bonded_close(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
     {
@@ -334,7 +342,7 @@ namespace ContactModels {
       SlakingBond::BondKinematics k;
       k.overlap = overlap;
       const double rinv = 1./r_dist;
-      for (int c = 0; c < 3; c++) k.en[c] = scdata.delta[c]*rinv;
+      for (int c = 0; c < DIM; c++) k.en[c] = scdata.delta[c]*rinv;
 
       // relative velocity at the contact point (midpoint of the gap), as the
       // surface model computes it for overlapping pairs
@@ -342,16 +350,28 @@ namespace ContactModels {
       const double * const vj = atom->v[j];
       const double * const wi = atom->omega[i];
       const double * const wj = atom->omega[j];
-      const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
-      k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
       const double cri = scdata.radi - 0.5*overlap;
       const double crj = scdata.radj - 0.5*overlap;
-      double wr[3];
-      for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
       const double * const d = scdata.delta;
-      k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
-      k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
-      k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
+      if (DIM == 2) {
+        // z of the normal and of v, x and y of omega are zero: the 3D lines below
+        // without their zero terms (0 - a*b is -(a*b) exactly)
+        k.en[2] = 0.;
+        const double vr[2] = { vi[0]-vj[0], vi[1]-vj[1] };
+        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1];
+        const double wr_z = (cri*wi[2] + crj*wj[2])*rinv;
+        k.vt[0] = vr[0] - k.vn*k.en[0] + d[1]*wr_z;
+        k.vt[1] = vr[1] - k.vn*k.en[1] - d[0]*wr_z;
+        k.vt[2] = 0.;
+      } else {
+        const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
+        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
+        double wr[3];
+        for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
+        k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
+        k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
+        k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
+      }
 
       // viscous damping as the normal and tangential models apply it in contact
       const double mi = atom->rmass[i], mj = atom->rmass[j];
@@ -360,7 +380,7 @@ namespace ContactModels {
       k.gamma_t = damping_mass*t.gamma_t;
       k.dt = update_history ? update->dt : 0.;
 
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step(bond, memory(hist, shear), k);
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
       if (!update_history || radii_can_change) check_reach(scdata, hist, t, -overlap);
       if (r.state != SlakingBond::BOND_INTACT) {
         // any break at a gap: no force from now on
@@ -376,7 +396,7 @@ namespace ContactModels {
         for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
       hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
 
-      apply(k.en, r.fn_elastic + r.fn_damping, r.ft, cri, crj, i_forces, j_forces);
+      apply<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft, cri, crj, i_forces, j_forces);
       scdata.has_force_update = true;
       if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
     }
@@ -393,6 +413,7 @@ namespace ContactModels {
     bool absolute_damping, tangential_damping;
     bool forming;         // form_bonds asked for bonds in this run (run 0)
     bool radii_can_change;  // a fix varies radii in this run: the covered distance moves
+    bool planar;          // dimension 2 with fix enforce2d: every pair lies in the xy plane
     double reach_factor;  // contact distance factor - 1, fixed within a run
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
@@ -628,10 +649,23 @@ namespace ContactModels {
     }
 
     // fn along the normal (no lever arm), ft in the tangent plane: it makes
-    // the torques, about the contact point (cri, crj from the centres)
+    // the torques, about the contact point (cri, crj from the centres).
+    // DIM 2: forces in the plane, torque about z only.
+    template<int DIM>
     static void apply(const double *normal, double fn, const double *ft, double cri, double crj,
                       ForceData & i_forces, ForceData & j_forces)
     {
+      if (DIM == 2) {
+        const double tor_z = normal[0]*ft[1] - normal[1]*ft[0];
+        const double f[2] = { fn*normal[0] + ft[0], fn*normal[1] + ft[1] };
+        for (int c = 0; c < 2; c++) {
+          i_forces.delta_F[c] += f[c];
+          j_forces.delta_F[c] -= f[c];
+        }
+        i_forces.delta_torque[2] -= cri*tor_z;
+        j_forces.delta_torque[2] -= crj*tor_z;
+        return;
+      }
       // all values first, then the stores: the compiler cannot know that the
       // force data do not overlap the inputs (saves its run-time overlap checks)
       const double en[3] = { normal[0], normal[1], normal[2] };

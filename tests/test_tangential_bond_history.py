@@ -191,6 +191,30 @@ def test_bonded_packing_equals_a_reference_binary(run_liggghts, rolling):
                                        atol=1e-10 * scale, err_msg=f"{name} at step {step}")
 
 
+@pytest.mark.skipif(not REFERENCE, reason="set SLAKING_REFERENCE_LIGGGHTS to another build "
+                    "(e.g. one from before a change of the bond code) to compare with it")
+def test_planar_bonded_mudstone_equals_a_reference_binary(run_liggghts):
+    """Optional, with two binaries, in 2D (the planar bond and rolling paths): the example
+    bonded_mudstone_2d (480 disks, a swell/shrink cycle that breaks half its bonds in
+    tension and shear) gives the same bond counts and final disks within 1e-10 of their
+    largest magnitude as the reference build (measured: bit for bit)."""
+    example = Path(__file__).resolve().parents[1] / "examples/bonded_mudstone_2d/in.bonded_mudstone_2d"
+    script = example.read_text() + ('write_dump all custom final.dump id x y vx vy omegaz '
+                                    'modify sort id format "%d %.17g %.17g %.17g %.17g %.17g"\n')
+    new = run_liggghts(script, subdir="new")
+    ref = run_liggghts(script, subdir="ref", binary=REFERENCE)
+    a, b = new.last_thermo(), ref.last_thermo()
+    assert a["bs[2]"][-1] + a["bs[3]"][-1] > 0.3 * a["bs[6]"][-1] > 0
+    for col in ("bs[1]", "bs[2]", "bs[3]", "bs[6]"):
+        assert np.array_equal(a[col], b[col]), col
+    fa = read_dump_tables(new.workdir / "final.dump")
+    fb = read_dump_tables(ref.workdir / "final.dump")
+    (sa, xa), (sb, xb) = list(fa.items())[-1], list(fb.items())[-1]
+    assert sa == sb and np.array_equal(xa[:, 0], xb[:, 0])
+    for c in range(1, 6):
+        np.testing.assert_allclose(xa[:, c], xb[:, c], rtol=0, atol=1e-10 * np.abs(xb[:, c]).max())
+
+
 # ------------------------------------------------------ damping of an intact bond
 
 

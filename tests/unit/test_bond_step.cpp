@@ -148,3 +148,38 @@ TEST(BondStep, SlipEnvelopeCapsTheSpringAndKeepsTheBond)
   EXPECT_NEAR(-r.ft[1], 50. + 0.5*30., 1e-9);
   EXPECT_NEAR(KT*r.shear[1], 50. + 0.5*30., 1e-9);
 }
+
+// A planar pair (dimension 2): bond_step<2> is bond_step<3> on zero z components,
+// bit for bit, in every regime: intact, at the limit, broken in tension and in shear.
+TEST(BondStep, PlanarStepIsTheThreeDimensionalStepBitForBit)
+{
+  const double angles[3] = {0.4, 1.9, -2.6};
+  const double overlaps[4] = {2e-7, 0., -4e-7, -2e-6};
+  const double slips[4] = {0., 0.3, -2., 40.};
+  const double springs[3] = {0., 3e-7, -2.5e-6};
+  int broken = 0, intact = 0;
+  for (double a : angles)
+    for (double overlap : overlaps)
+      for (double vt : slips)
+        for (double spring : springs) {
+          const double en[2] = {std::cos(a), std::sin(a)};
+          BondKinematics k = motion(overlap, 0., 0.05);
+          k.en[0] = en[0]; k.en[1] = en[1]; k.en[2] = 0.;
+          k.vt[0] = -vt*en[1]; k.vt[1] = vt*en[0]; k.vt[2] = 0.;
+          k.gamma_n = 3.; k.gamma_t = 1.5;
+          BondMemory m = at_rest(-1e-7);
+          m.shear[0] = -spring*en[1]; m.shear[1] = spring*en[0]; m.shear[2] = 0.;
+          const BondStepResult r3 = bond_step<3>(params(), m, k);
+          const BondStepResult r2 = bond_step<2>(params(), m, k);
+          EXPECT_EQ(r2.state, r3.state);
+          EXPECT_EQ(r2.fn_elastic, r3.fn_elastic);
+          EXPECT_EQ(r2.fn_damping, r3.fn_damping);
+          for (int c = 0; c < 3; c++) {
+            EXPECT_EQ(r2.ft[c], r3.ft[c]);
+            EXPECT_EQ(r2.shear[c], r3.shear[c]);
+          }
+          (r3.state == BOND_INTACT ? intact : broken)++;
+        }
+  EXPECT_GT(intact, 10);
+  EXPECT_GT(broken, 10);
+}
