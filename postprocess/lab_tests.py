@@ -11,7 +11,8 @@ A series runs every test for every envelope and (t_mu, c_mu) pair, writes DIR/re
 Strengths, per unit thickness, in kN/m2:
 - UCS: the peak of in.compression2d's stress;
 - sigma_t (direct): the peak of in.tension2d's grip stress;
-- sigma_t (Brazilian): 2 P_peak / (pi D), in.brazilian2d's sigma_kPa column;
+- sigma_t (Brazilian): 2 P_peak / (pi D), in.brazilian2d's sigma_kPa column, loaded through
+  curved jaws of 1.5 times the disk's radius (ISRM; extra={"loading": "flat"} for platens);
 - E: the compression curve's least-squares slope between 10 % and 40 % of the UCS, on the
   rise before the peak (the tangent modulus of the linear part; 2D, MPa).
 """
@@ -29,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # slaking_tools
 from compression2d import read_curve  # noqa: E402
 from results import write_results  # noqa: E402
 
@@ -100,11 +102,59 @@ def brazilian_sigma_t(peak_force_per_m, diameter) -> float:
     return 2.0 * peak_force_per_m / (np.pi * diameter) / 1000.0
 
 
+def geometry_vars(run_dir) -> dict:
+    """The `variable NAME STYLE VALUE` lines of a scene's geometry.vars."""
+    out = {}
+    for line in (Path(run_dir) / "geometry.vars").read_text().splitlines():
+        w = line.split()
+        if len(w) == 4 and w[0] == "variable":
+            try:
+                out[w[1]] = float(w[3])
+            except ValueError:
+                out[w[1]] = w[3]
+    return out
+
+
+def brazilian_crack(frame, x_mid, diameter, band=1.0 / 6.0) -> dict:
+    """Where a Brazilian disk broke, from the final dump (per-atom bond events, fragments):
+    - crack_band_fraction: the share of the tensile breaks whose atom lies within
+      band * D of the loaded diameter x = x_mid (breaks spread uniformly over the disk's
+      area give (2/pi)(asin(2 band) + 2 band sqrt(1 - 4 band^2)) = 0.42 for band 1/6; a
+      split along the diameter gives close to 1);
+    - split: the two heaviest fragments each hold >= 25 % of the mass and lie on opposite
+      sides of the loaded diameter (their mass centres), with their mass fractions."""
+    x = frame["x"] - x_mid
+    tension = frame.get("v_events_broken_tension", np.zeros_like(x))
+    shear = frame.get("v_events_broken_shear", np.zeros_like(x))
+    n_t = float(tension.sum())
+    in_band = float(tension[np.abs(x) <= band * diameter].sum())
+    mass = frame["radius"] ** 2
+    frag = frame["c_fragments[1]"].astype(int)
+    ids, inverse = np.unique(frag, return_inverse=True)
+    m_frag = np.bincount(inverse, weights=mass) / mass.sum()
+    order = np.argsort(m_frag)[::-1]
+    out = {"broken_tension_events": n_t, "broken_shear_events": float(shear.sum()),
+           "crack_band_fraction": in_band / n_t if n_t else 0.0, "crack_band_halfwidth": band,
+           "largest_fragments": [float(m) for m in m_frag[order[:2]]]}
+    split = False
+    if len(order) >= 2 and m_frag[order[1]] >= 0.25:
+        xm = [np.average(x[inverse == k], weights=mass[inverse == k]) for k in order[:2]]
+        split = bool(xm[0] * xm[1] < 0)
+    out["split"] = split
+    return out
+
+
 def analyse(kind, run_dir) -> dict:
     curve = read_curve(run_dir)
     out = peak(curve)
     if kind == "compression":
         out["E_MPa"] = modulus_MPa(curve)
+    final = Path(run_dir) / "dump.final.particles"
+    if kind == "brazilian" and final.exists():
+        from slaking_tools.readers import read_dump
+        g = geometry_vars(run_dir)
+        out["loading"] = g.get("loading", "flat")
+        out.update(brazilian_crack(read_dump(final)[-1], g["x_mid"], g["diameter0"]))
     frag = Path(run_dir) / "fragments.txt"
     if frag.exists():
         words = frag.read_text().split()
@@ -155,6 +205,13 @@ def run_test(kind, params: dict, run_dir, specimens: dict, size="reduced", envel
         subprocess.run([sys.executable, str(SCENES / "compression2d" / "make_platen_stl.py"),
                         "--half-width", str(variables["platen_half_width"]),
                         "--half-depth", "1.5e-3", "--out", str(run_dir / "platen.stl")],
+                       check=True, stdout=subprocess.DEVNULL)
+    if kind == "brazilian":  # the curved ISRM jaws (loading jaws, the scene's default)
+        subprocess.run([sys.executable, str(SCENES / "brazilian2d" / "make_jaw_stl.py"),
+                        "--radius", str(0.5 * variables["disk_diameter"]),
+                        "--jaw-ratio", str((extra or {}).get("jaw_ratio", 1.5)),
+                        "--half-angle", str((extra or {}).get("jaw_half_angle", 30)),
+                        "--half-depth", "1.5e-3", "--outdir", str(run_dir)],
                        check=True, stdout=subprocess.DEVNULL)
     if kind == "compression":
         variables["contact_file"] = "../common/contact_bond.in"

@@ -92,7 +92,11 @@ def test_brazilian_disk_is_cut_and_loaded_symmetrically(tmp_path, liggghts_bin):
     k = int(np.argmax(curve["stress_kPa"]))
     # sigma column = 2 P / (pi D), P the mean platen force; both platens carry the load
     p_mean = 0.5 * (curve["f_top"][k] + curve["f_bottom"][k])
-    assert curve["stress_kPa"][k] == pytest.approx(lab_tests.brazilian_sigma_t(p_mean, diameter),
+    # D in the formula: the jaws' distance where they first touch the disk (the curved jaws
+    # are moved out until no disk overlaps them), at most 2 % beyond its extent here
+    loaded = float(geometry["loaded_diameter0"])
+    assert diameter <= loaded <= 1.02 * diameter + 1e-4
+    assert curve["stress_kPa"][k] == pytest.approx(lab_tests.brazilian_sigma_t(p_mean, loaded),
                                                    rel=2e-5)  # 6 digits in the file
     assert curve["f_top"][k] == pytest.approx(curve["f_bottom"][k], rel=0.1)
     assert res["strength_kPa"] == curve["stress_kPa"][k]
