@@ -50,7 +50,8 @@ def panel(ax, run_dir, title=None):
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     label = (f"{crack['broken_tension_events']:.0f} tension, {crack['broken_shear_events']:.0f}"
-             f" shear breaks;\n{crack['crack_band_fraction']:.0%} of tension in the band, "
+             f" shear breaks;\n{crack['crack_band_fraction']:.0%} in the band, over "
+             f"{crack['crack_length_fraction']:.0%} of the height; "
              f"split {'yes' if crack['split'] else 'no'}")
     ax.set_title(f"{title}\n{label}" if title else label, fontsize=8)
     return crack

@@ -11,8 +11,9 @@ A series runs every test for every envelope and (t_mu, c_mu) pair, writes DIR/re
 Strengths, per unit thickness, in kN/m2:
 - UCS: the peak of in.compression2d's stress;
 - sigma_t (direct): the peak of in.tension2d's grip stress;
-- sigma_t (Brazilian): 2 P_peak / (pi D), in.brazilian2d's sigma_kPa column, loaded through
-  curved jaws of 1.5 times the disk's radius (ISRM; extra={"loading": "flat"} for platens);
+- sigma_t (Brazilian): 2 P / (pi D), in.brazilian2d's sigma_kPa column, at the splitting
+  load (the peak before the first drop of 30 %: splitting_peak), loaded through curved jaws
+  of 1.5 times the disk's radius (ISRM; extra={"loading": "flat"} for platens);
 - E: the compression curve's least-squares slope between 10 % and 40 % of the UCS, on the
   rise before the peak (the tangent modulus of the linear part; 2D, MPa).
 """
@@ -80,6 +81,21 @@ def peak(curve, column="stress_kPa") -> dict:
             "peak_at_end": bool(k == len(curve[column]) - 1)}
 
 
+def splitting_peak(curve, drop=0.3, column="stress_kPa") -> dict:
+    """The Brazilian splitting load: the highest stress before the curve first falls below
+    (1 - drop) times its running maximum (the diametral crack opening). Between the jaws
+    the two halves are wedged and may carry a rising load again after that; the global
+    maximum is kept as peak_max_kPa. Without such a drop it is the global maximum."""
+    s = np.asarray(curve[column], float)
+    running = np.maximum.accumulate(s)
+    fell = np.nonzero(s < (1 - drop) * running)[0]
+    end = int(fell[0]) if len(fell) else len(s)
+    k = int(np.argmax(s[:end]))
+    return {"strength_kPa": float(s[k]), "strain_at_peak": float(curve["strain"][k]),
+            "peak_at_end": bool(k == len(s) - 1), "split_drop": bool(len(fell)),
+            "peak_max_kPa": float(s.max())}
+
+
 def modulus_MPa(curve, lo=0.1, hi=0.4) -> float:
     """Slope of stress against strain on the rise before the peak, between lo and hi times
     the peak stress (rows from the first one at or above lo*peak to the last one below
@@ -117,24 +133,37 @@ def geometry_vars(run_dir) -> dict:
 
 def brazilian_crack(frame, x_mid, diameter, band=1.0 / 6.0) -> dict:
     """Where a Brazilian disk broke, from the final dump (per-atom bond events, fragments):
-    - crack_band_fraction: the share of the tensile breaks whose atom lies within
-      band * D of the loaded diameter x = x_mid (breaks spread uniformly over the disk's
-      area give (2/pi)(asin(2 band) + 2 band sqrt(1 - 4 band^2)) = 0.42 for band 1/6; a
-      split along the diameter gives close to 1);
+    - crack_band_fraction: the share of all bond breaks (tension and shear) whose atom lies
+      within band * D of the loaded diameter x = x_mid; breaks spread uniformly over the
+      disk's area give (2/pi)(asin(2 band) + 2 band sqrt(1 - 4 band^2)) = 0.42 for band
+      1/6, a crack along the loaded diameter close to 1, and so does crushing under the
+      jaws, whose contact arcs lie inside the band too (crack_length_fraction tells them
+      apart);
+    - crack_band_tension_fraction: the same for the tensile breaks alone;
+    - crack_length_fraction: the share of 20 rows across the disk's height that hold a
+      break inside the band: a crack through the disk covers most rows, crushing at the
+      jaws only the rows next to them;
     - split: the two heaviest fragments each hold >= 25 % of the mass and lie on opposite
       sides of the loaded diameter (their mass centres), with their mass fractions."""
     x = frame["x"] - x_mid
     tension = frame.get("v_events_broken_tension", np.zeros_like(x))
     shear = frame.get("v_events_broken_shear", np.zeros_like(x))
     n_t = float(tension.sum())
-    in_band = float(tension[np.abs(x) <= band * diameter].sum())
+    events = tension + shear
+    n_all = float(events.sum())
+    inside = np.abs(x) <= band * diameter
+    y = frame["y"]
+    rows = np.clip(((y - y.min()) / (y.max() - y.min() + 1e-12) * 20).astype(int), 0, 19)
+    rows_hit = np.unique(rows[inside & (events > 0)])
     mass = frame["radius"] ** 2
     frag = frame["c_fragments[1]"].astype(int)
     ids, inverse = np.unique(frag, return_inverse=True)
     m_frag = np.bincount(inverse, weights=mass) / mass.sum()
     order = np.argsort(m_frag)[::-1]
     out = {"broken_tension_events": n_t, "broken_shear_events": float(shear.sum()),
-           "crack_band_fraction": in_band / n_t if n_t else 0.0, "crack_band_halfwidth": band,
+           "crack_band_fraction": float(events[inside].sum()) / n_all if n_all else 0.0,
+           "crack_band_tension_fraction": float(tension[inside].sum()) / n_t if n_t else 0.0,
+           "crack_length_fraction": len(rows_hit) / 20.0, "crack_band_halfwidth": band,
            "largest_fragments": [float(m) for m in m_frag[order[:2]]]}
     split = False
     if len(order) >= 2 and m_frag[order[1]] >= 0.25:
@@ -146,7 +175,7 @@ def brazilian_crack(frame, x_mid, diameter, band=1.0 / 6.0) -> dict:
 
 def analyse(kind, run_dir) -> dict:
     curve = read_curve(run_dir)
-    out = peak(curve)
+    out = splitting_peak(curve) if kind == "brazilian" else peak(curve)
     if kind == "compression":
         out["E_MPa"] = modulus_MPa(curve)
     final = Path(run_dir) / "dump.final.particles"

@@ -99,7 +99,9 @@ def test_brazilian_disk_is_cut_and_loaded_symmetrically(tmp_path, liggghts_bin):
     assert curve["stress_kPa"][k] == pytest.approx(lab_tests.brazilian_sigma_t(p_mean, loaded),
                                                    rel=2e-5)  # 6 digits in the file
     assert curve["f_top"][k] == pytest.approx(curve["f_bottom"][k], rel=0.1)
-    assert res["strength_kPa"] == curve["stress_kPa"][k]
+    assert res["peak_max_kPa"] == curve["stress_kPa"][k]
+    assert res["strength_kPa"] == lab_tests.splitting_peak(curve)["strength_kPa"]
+    assert res["loading"] == "jaws" and 0 <= res["crack_band_fraction"] <= 1
     assert res["cost"]["particle_steps"] > 0
 
 
@@ -119,6 +121,45 @@ def test_brazilian_disk_larger_than_the_specimen_is_an_error(tmp_path, liggghts_
 def test_brazilian_formula():
     # P = 1 kN per metre on a 50 mm disk: 2 P / (pi D t) = 12.73 kN/m2
     assert lab_tests.brazilian_sigma_t(1000.0, 0.05) == pytest.approx(2000 / (math.pi * 0.05) / 1000)
+
+
+def test_splitting_peak_of_a_known_curve():
+    # rises to 100, splits (falls to 40), the wedged halves reload to 120: the splitting
+    # load is the first peak; a curve without a 30 % drop gives its maximum
+    strain = np.linspace(0, 0.03, 301)
+    stress = np.where(strain < 0.01, 1e4 * strain,
+                      np.where(strain < 0.012, 40.0, 40 + 8e3 * (strain - 0.012)))
+    sp = lab_tests.splitting_peak({"strain": strain, "stress_kPa": stress})
+    assert sp["strength_kPa"] == pytest.approx(100.0, rel=0.01) and sp["split_drop"]
+    assert sp["peak_max_kPa"] == pytest.approx(40 + 8e3 * 0.018)
+    sp = lab_tests.splitting_peak({"strain": strain, "stress_kPa": 1e4 * strain})
+    assert sp["strength_kPa"] == pytest.approx(300.0) and not sp["split_drop"]
+
+
+def brazilian_frame(x, y, tension, shear, fragments):
+    n = len(x)
+    return {"x": np.asarray(x, float), "y": np.asarray(y, float), "radius": np.full(n, 5e-4),
+            "v_events_broken_tension": np.asarray(tension, float),
+            "v_events_broken_shear": np.asarray(shear, float),
+            "c_fragments[1]": np.asarray(fragments, float)}
+
+
+def test_brazilian_crack_of_a_known_split():
+    # a 3 x 10 grid of grains across a 30 mm "disk": the breaks on the middle column (the
+    # loaded diameter x = 0), the left and right columns separate fragments
+    xs, ys = np.meshgrid([-0.01, 0.0, 0.01], np.linspace(-0.0135, 0.0135, 10))
+    x, y = xs.ravel(), ys.ravel()
+    middle = x == 0
+    frame = brazilian_frame(x, y, middle * 1, 0 * x, np.where(x < 0, 1, 2))
+    c = lab_tests.brazilian_crack(frame, 0.0, 0.03)
+    assert c["crack_band_fraction"] == 1 and c["crack_band_tension_fraction"] == 1
+    assert c["crack_length_fraction"] == pytest.approx(0.5)  # 10 of the 20 rows hold grains
+    assert c["split"] and c["broken_tension_events"] == 10
+    # the same breaks moved to the outer columns (outside +-D/6 = 5 mm), one fragment
+    frame = brazilian_frame(x, y, 0 * x, (~middle) * 1, np.ones_like(x))
+    c = lab_tests.brazilian_crack(frame, 0.0, 0.03)
+    assert c["crack_band_fraction"] == 0 and not c["split"]
+    assert c["broken_shear_events"] == 20
 
 
 def test_modulus_of_a_known_curve():
