@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -110,14 +111,65 @@ def bisect_ratio(q_of_r, q_target, r_lo, r_hi, tol, max_iter, q_lo=None, q_hi=No
     return best
 
 
+def rel_noise(res, name) -> float:
+    """The relative standard error of res[name], a mean over res["n_seeds"] specimens with
+    standard deviation res[name + "_sd"]; 0 for a single specimen (no sd given)."""
+    sd = res.get(f"{name}_sd")
+    return 0.0 if not sd else sd / abs(res[name]) / res.get("n_seeds", 1) ** 0.5
+
+
+def ratio_noise(res) -> float:
+    """Relative standard error of UCS/sigma_t from those of its two means."""
+    return (rel_noise(res, "ucs") ** 2 + rel_noise(res, "sigma_t") ** 2) ** 0.5
+
+
+def uncertainty(points, r, t_mu, res, per_t_mu=None) -> dict:
+    """Standard errors of the parameters from the seed scatter of the final evaluation:
+    kn as E's (proportional); r = c_mu/t_mu from the noise of q = UCS/sigma_t over the
+    local slope dq/dr of the pass's evaluations (r, q) nearest to r on either side:
+    dr = q noise / (dq/dr); t_mu = sigma_t / s(r), s = sigma_t per unit t_mu at r
+    (per_t_mu: {r: s}), so t_mu takes sigma_t's noise and, through s(r), r's:
+    (dt_mu/t_mu)^2 = noise(sigma_t)^2 + (dln s/dr dr)^2; c_mu = r t_mu adds both.
+    Relative values; None where unknown."""
+    pts = sorted(points)
+    below = [pt for pt in pts if pt[0] < r]
+    above = [pt for pt in pts if pt[0] > r]
+    if below and above:
+        a, b = below[-1], above[0]
+    elif len(pts) >= 2:
+        a, b = sorted(pts, key=lambda pt: abs(pt[0] - r))[:2]
+    else:
+        a = b = None
+    slope = (b[1] - a[1]) / (b[0] - a[0]) if a and b and b[0] != a[0] else None
+    q = res["ucs"] / res["sigma_t"]
+    dr = q * ratio_noise(res) / slope if slope and slope > 0 else None
+    dlns_dr = 0.0
+    if per_t_mu and a and b and a[0] in per_t_mu and b[0] in per_t_mu and b[0] != a[0]:
+        dlns_dr = math.log(per_t_mu[b[0]] / per_t_mu[a[0]]) / (b[0] - a[0])
+    t_rel = rel_noise(res, "sigma_t")
+    if dr is not None:
+        t_rel = math.hypot(t_rel, dlns_dr * dr)
+    c_rel = None
+    if dr is not None and r > 0:
+        c_rel = math.hypot(dr / r, t_rel)
+    return {"kn_rel": rel_noise(res, "E"), "t_mu_rel": t_rel, "q_rel": ratio_noise(res),
+            "dq_dr": slope, "dlns_dr": dlns_dr, "r_sd": dr, "c_mu_rel": c_rel,
+            "c_mu_sd": c_rel * r * t_mu if c_rel is not None else None}
+
+
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
-              max_iter=6, max_passes=3, stream=sys.stdout, record=None):
+              max_iter=6, max_passes=3, stream=sys.stdout, record=None, noise_k=2.0):
     """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
     tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
     Each pass finds c_mu/t_mu at the current t_mu, scales t_mu to sigma_t and checks; the
     next pass starts from the checked t_mu and kn (UCS/sigma_t drifts with t_mu/kn, as
     overlaps grow with the forces). Every run is appended to `record` (a list, kept when
-    an error stops the calibration). Returns {"params", "results", "residuals", "record"}."""
+    an error stops the calibration).
+    When measure() gives the seed scatter (lab_measure with seeds > 1: *_sd, n_seeds), the
+    search for c_mu/t_mu stops once UCS/sigma_t is within max(tol, noise_k x its standard
+    error) of the target: closer than the scatter is chasing noise. The result's
+    "uncertainty" gives the parameters' standard errors from that scatter (uncertainty()).
+    Returns {"params", "results", "residuals", "uncertainty", "record"}."""
     targets.check()
     progress = Progress(budget=max_passes * (3 + max_iter), stream=stream,
                         record=[] if record is None else record)
@@ -142,21 +194,29 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
             kn *= targets.E / first["E"]
         per_t_mu = {0.0: first["sigma_t"] / t_mu}
 
+        q_lo = first["ucs"] / first["sigma_t"]
+        points = [(0.0, q_lo)]
+
         def q_of_r(r, t_mu=t_mu, kn=kn):
             res = run(f"pass {n_pass}: c_mu/t_mu = {r:.3g}", kn, t_mu, r * t_mu)
             per_t_mu[r] = res["sigma_t"] / t_mu
+            points.append((r, res["ucs"] / res["sigma_t"]))
             return res["ucs"] / res["sigma_t"]
 
-        # (2) the ratio, (3) t_mu from sigma_t at that ratio, (4) the check
-        q_lo = first["ucs"] / first["sigma_t"]
-        r = 0.0 if abs(q_lo / q_target - 1) <= tol else \
-            bisect_ratio(q_of_r, q_target, 0.0, r_max, tol, max_iter, q_lo=q_lo)[0]
+        # (2) the ratio, within the tolerance or the scatter, (3) t_mu from sigma_t at that
+        # ratio, (4) the check
+        tol_q = max(tol, noise_k * ratio_noise(first))
+        r = 0.0 if abs(q_lo / q_target - 1) <= tol_q else \
+            bisect_ratio(q_of_r, q_target, 0.0, r_max, tol_q, max_iter, q_lo=q_lo)[0]
         t_mu = targets.sigma_t / per_t_mu[r]
         res = run(f"pass {n_pass}: check", kn, t_mu, r * t_mu)
         residuals = residuals_of(res)
-        if max(abs(v) for v in residuals.values()) <= tol:
+        # each target met within the tolerance or noise_k standard errors of its mean
+        tols = {k: max(tol, noise_k * rel_noise(res, k)) for k in residuals}
+        if all(abs(v) <= tols[k] for k, v in residuals.items()):
             params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
             return {"params": params, "results": res, "residuals": residuals,
+                    "tolerances": tols, "uncertainty": uncertainty(points, r, t_mu, res, per_t_mu),
                     "record": progress.record}
         kn *= targets.E / res["E"]
         t_mu *= targets.sigma_t / res["sigma_t"]
@@ -183,27 +243,48 @@ def include_file(path, result, targets: Targets, note=""):
     return text
 
 
-def lab_measure(out, size="small", envelope="shifted", tension="direct", nprocs=1):
-    """measure() of calibrate() on the reduced 2D tests; every run in its own folder."""
+def lab_measure(out, size="small", envelope="shifted", tension="direct", nprocs=1, seeds=1):
+    """measure() of calibrate() on the reduced 2D tests; every run in its own folder.
+    seeds > 1: every test on the specimens of seeds 1..seeds (same size, other packings),
+    the results their means, with the standard deviations across seeds (ucs_sd, sigma_t_sd,
+    E_sd) and n_seeds, which calibrate() reads as the noise of an evaluation."""
     import lab_tests as lt
+    if seeds < 1:
+        raise CalibrationError(f"--seeds {seeds}: give 1 or more specimen seeds")
     out = Path(out)
-    specimens = lt.prepare_specimens(out, size)
+    specimens = [lt.prepare_specimens(out, size, seed=k) for k in range(1, seeds + 1)]
     counter = [0]
     kind = {"direct": "tension", "brazilian": "brazilian"}[tension]
 
     def measure(kn, t_mu, c_mu, tests):
         counter[0] += 1
         params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": c_mu}
+        values = {"ucs": [], "E": [], "sigma_t": []}
+        steps = {}
+        for k, spec in enumerate(specimens, start=1):
+            for test in tests:
+                name = kind if test == "tension" else test
+                tag = f"{counter[0]:03d}_{name}" + (f"_seed{k}" if seeds > 1 else "")
+                r = lt.run_test(name, params, out / "runs" / tag, spec, size, envelope,
+                                nprocs=nprocs)
+                if test == "compression":
+                    values["ucs"].append(r["strength_kPa"])
+                    values["E"].append(r["E_MPa"])
+                else:
+                    values["sigma_t"].append(r["strength_kPa"])
+                key = f"{name}_particle_steps"
+                steps[key] = steps.get(key, 0.0) + r["cost"]["particle_steps"]
         result = {}
-        for test in tests:
-            name = kind if test == "tension" else test
-            r = lt.run_test(name, params, out / "runs" / f"{counter[0]:03d}_{name}", specimens,
-                            size, envelope, nprocs=nprocs)
-            if test == "compression":
-                result["ucs"], result["E"] = r["strength_kPa"], r["E_MPa"]
-            else:
-                result["sigma_t"] = r["strength_kPa"]
-            result[f"{name}_particle_steps"] = r["cost"]["particle_steps"]
+        for name, v in values.items():
+            if v:
+                result[name] = float(sum(v) / len(v))
+                if seeds > 1:
+                    m = result[name]
+                    result[f"{name}_sd"] = float((sum((x - m) ** 2 for x in v) /
+                                                  (len(v) - 1)) ** 0.5)
+        if seeds > 1:
+            result["n_seeds"] = seeds
+        result.update(steps)
         return result
     return measure
 
@@ -221,6 +302,9 @@ def main(argv=None):
     p.add_argument("--tol", type=float, default=0.05)
     p.add_argument("--r-max", type=float, default=2.0, help="largest c_mu/t_mu tried")
     p.add_argument("--np", type=int, default=1)
+    p.add_argument("--seeds", type=int, default=1,
+                   help="specimen seeds per evaluation (their mean; the scatter sets the "
+                        "tolerance of the c_mu search and the uncertainties)")
     a = p.parse_args(argv)
     targets = Targets(a.ucs, a.sigma_t, a.E)
     out = Path(a.out)
@@ -228,13 +312,21 @@ def main(argv=None):
     record = []
     try:
         targets.check()  # before the specimens are made
-        result = calibrate(targets, lab_measure(out, a.size, a.envelope, a.tension, a.np),
+        if a.seeds < 1:
+            raise CalibrationError(f"--seeds {a.seeds}: give 1 or more specimen seeds")
+        result = calibrate(targets, lab_measure(out, a.size, a.envelope, a.tension, a.np,
+                                                a.seeds),
                            r_max=a.r_max, tol=a.tol, record=record)
     except CalibrationError as err:
         (out / "record.json").write_text(json.dumps({"error": str(err), "record": record},
                                                     indent=1) + "\n")
         sys.exit(f"calibrate.py: {err}")
     (out / "record.json").write_text(json.dumps(result, indent=1) + "\n")
+    u = result["uncertainty"]
+    print("standard errors from the seed scatter (relative): " +
+          ", ".join(f"{k} {u[k]:.1%}" if u[k] is not None else f"{k} n/a"
+                    for k in ("kn_rel", "t_mu_rel", "c_mu_rel")) +
+          ("" if a.seeds > 1 else " (one seed: no scatter measured; use --seeds 3)"))
     print(include_file(out / "params.in", result, targets,
                        f"({a.envelope} envelope, {a.tension} tension, {a.size} specimens)"))
 

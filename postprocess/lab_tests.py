@@ -83,12 +83,15 @@ def peak(curve, column="stress_kPa") -> dict:
 
 def splitting_peak(curve, drop=0.3, column="stress_kPa") -> dict:
     """The Brazilian splitting load: the highest stress before the curve first falls below
-    (1 - drop) times its running maximum (the diametral crack opening). Between the jaws
+    (1 - drop) times its running maximum, once that maximum has reached half the global
+    one (the diametral crack opening; earlier drops are start-up transients). Between the jaws
     the two halves are wedged and may carry a rising load again after that; the global
     maximum is kept as peak_max_kPa. Without such a drop it is the global maximum."""
     s = np.asarray(curve[column], float)
     running = np.maximum.accumulate(s)
-    fell = np.nonzero(s < (1 - drop) * running)[0]
+    # drops from a running maximum of at least half the global one: not the start-up
+    # transient of the first contacts
+    fell = np.nonzero((s < (1 - drop) * running) & (running >= 0.5 * s.max()))[0]
     end = int(fell[0]) if len(fell) else len(s)
     k = int(np.argmax(s[:end]))
     return {"strength_kPa": float(s[k]), "strain_at_peak": float(curve["strain"][k]),
@@ -193,15 +196,17 @@ def analyse(kind, run_dir) -> dict:
 
 # ------------------------------------------------------------------------ running
 
-def prepare_specimens(root, size="reduced", liggghts=LIGGGHTS) -> dict:
-    """The seeded specimens of `size` in root/specimens_<size> (made once)."""
+def prepare_specimens(root, size="reduced", liggghts=LIGGGHTS, seed=1) -> dict:
+    """The seeded specimens of `size` in root/specimens_<size> (seed 1) or
+    root/specimens_<size>_seed<seed> (made once)."""
     spec = SPECIMENS[size]
     paths = {}
+    folder = f"specimens_{size}" if seed == 1 else f"specimens_{size}_seed{seed}"
     for shape in ("rect", "square"):
-        work = Path(root) / f"specimens_{size}" / shape
+        work = Path(root) / folder / shape
         if not (work / "specimen.data").exists():
             subprocess.run([sys.executable, str(SCENES / "specimen" / "prepare_specimen.py"),
-                            "rect2d", *spec[shape], "--seed", "1", "--workdir", str(work),
+                            "rect2d", *spec[shape], "--seed", str(seed), "--workdir", str(work),
                             "--liggghts", str(liggghts)], check=True, env=mpi_environment(),
                            stdout=subprocess.DEVNULL)
         paths[shape] = work / "specimen.data"

@@ -126,6 +126,59 @@ def test_include_file_sets_the_parameters_of_a_scene(tmp_path, run_liggghts):
     assert "got kn 2.5e+08 t_mu 321 c_mu 7" in run.output
 
 
+def jittered(kn, t_mu, c_mu, tests, amplitude=0.04, n_seeds=3, sd=0.06):
+    """The synthetic model as the mean over n_seeds specimens: UCS off by a deterministic
+    jitter of up to +-amplitude (a function of the parameters, like a crack-path lottery),
+    with the seed scatter sd (relative) reported as lab_measure(seeds=3) does."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] *= 1 + amplitude * np.sin(1e3 * c_mu / t_mu + 7.0 * np.log(t_mu))
+    m.update({"ucs_sd": sd * m["ucs"], "sigma_t_sd": sd * m["sigma_t"], "E_sd": 0.0,
+              "n_seeds": n_seeds})
+    return m
+
+
+def test_uncertainty_of_a_known_slope():
+    # q = 3.6 at r = 0 and 5.5 at r = 1: dq/dr = 1.9; UCS and sigma_t of 3 seeds with a
+    # relative sd of 6 % each: q's relative standard error 0.06 sqrt(2/3) = 4.9 %
+    res = {"ucs": 450.0, "sigma_t": 100.0, "E": 40.0, "ucs_sd": 27.0, "sigma_t_sd": 6.0,
+           "E_sd": 0.4, "n_seeds": 3}
+    # sigma_t per unit t_mu 0.166 at r = 0, 0.166 e^0.3 at r = 1: dln s/dr = 0.3
+    per_t_mu = {0.0: 0.166, 1.0: 0.166 * np.exp(0.3)}
+    u = cal.uncertainty([(0.0, 3.6), (1.0, 5.5), (2.0, 5.9)], 0.5, 600.0, res, per_t_mu)
+    q_rel = 0.06 * np.sqrt(2.0 / 3.0)
+    dr = 4.5 * q_rel / 1.9
+    t_rel = np.hypot(0.06 / np.sqrt(3), 0.3 * dr)
+    assert u["q_rel"] == pytest.approx(q_rel)
+    assert u["dq_dr"] == pytest.approx(1.9) and u["dlns_dr"] == pytest.approx(0.3)
+    assert u["r_sd"] == pytest.approx(dr)
+    assert u["t_mu_rel"] == pytest.approx(t_rel)
+    assert u["c_mu_rel"] == pytest.approx(np.hypot(dr / 0.5, t_rel))
+    assert u["c_mu_sd"] == pytest.approx(u["c_mu_rel"] * 0.5 * 600.0)
+    assert u["kn_rel"] == pytest.approx(0.01 / np.sqrt(3))
+    # one seed: no scatter, no uncertainty claimed
+    u = cal.uncertainty([(0.0, 3.6), (1.0, 5.5)], 0.5, 600.0, {"ucs": 450.0, "sigma_t": 100.0})
+    assert u["c_mu_rel"] == 0.0 and u["q_rel"] == 0.0 and u["t_mu_rel"] == 0.0
+
+
+def test_the_search_stops_at_the_scatter_and_reports_it():
+    """With a seed scatter larger than the tolerance the ratio search stops within the
+    scatter (fewer runs than chasing the jitter) and the reported errors cover the miss:
+    the known t_mu and c_mu lie within 3 standard errors of the ones found."""
+    kn, t_mu, c_mu = 1.5e8, 700.0, 175.0
+    m = jittered(kn, t_mu, c_mu, ())
+    out = io.StringIO()
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), jittered, tol=0.01,
+                        max_iter=30, max_passes=5, stream=out)
+    u = res["uncertainty"]
+    assert u["q_rel"] == pytest.approx(0.06 * np.sqrt(2.0 / 3.0))
+    assert abs(res["params"]["c_mu"] - c_mu) <= 3 * u["c_mu_sd"]
+    assert abs(res["params"]["t_mu"] / t_mu - 1) <= 3 * u["t_mu_rel"]
+    assert res["params"]["kn"] == pytest.approx(kn, rel=0.01)
+    # the ratio search took at most a few steps per pass
+    steps = [r for r in res["record"] if "c_mu/t_mu" in r["what"]]
+    assert len(steps) <= 3 * len({r["what"].split(":")[0] for r in res["record"]})
+
+
 @pytest.mark.long
 def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
     """Synthetic targets from the small specimens at kn 1.5e8, t_mu 700, c_mu 175: the
