@@ -149,16 +149,20 @@ def uncertainty(points, r, t_mu, res, per_t_mu=None) -> dict:
     t_rel = rel_noise(res, "sigma_t")
     if dr is not None:
         t_rel = math.hypot(t_rel, dlns_dr * dr)
-    c_rel = None
+    c_rel = c_sd = None
     if dr is not None and r > 0:
         c_rel = math.hypot(dr / r, t_rel)
+        c_sd = c_rel * r * t_mu
+    elif dr is not None:  # c_mu = 0: an absolute error, the c_mu the scatter hides
+        c_sd = dr * t_mu
     return {"kn_rel": rel_noise(res, "E"), "t_mu_rel": t_rel, "q_rel": ratio_noise(res),
             "dq_dr": slope, "dlns_dr": dlns_dr, "r_sd": dr, "c_mu_rel": c_rel,
-            "c_mu_sd": c_rel * r * t_mu if c_rel is not None else None}
+            "c_mu_sd": c_sd}
 
 
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
-              max_iter=6, max_passes=3, stream=sys.stdout, record=None, noise_k=2.0):
+              max_iter=6, max_passes=3, stream=sys.stdout, record=None, noise_k=2.0,
+              r_probe=0.25):
     """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
     tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
     Each pass finds c_mu/t_mu at the current t_mu, scales t_mu to sigma_t and checks; the
@@ -206,8 +210,14 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
         # (2) the ratio, within the tolerance or the scatter, (3) t_mu from sigma_t at that
         # ratio, (4) the check
         tol_q = max(tol, noise_k * ratio_noise(first))
-        r = 0.0 if abs(q_lo / q_target - 1) <= tol_q else \
-            bisect_ratio(q_of_r, q_target, 0.0, r_max, tol_q, max_iter, q_lo=q_lo)[0]
+        if abs(q_lo / q_target - 1) <= tol_q:
+            r = 0.0
+            if ratio_noise(first) > 0 and len(points) == 1:
+                # c_mu = 0 meets the ratio within the scatter: one probe at r_probe gives
+                # the slope dq/dr, so the result says how large a c_mu the scatter hides
+                q_of_r(r_probe)
+        else:
+            r = bisect_ratio(q_of_r, q_target, 0.0, r_max, tol_q, max_iter, q_lo=q_lo)[0]
         t_mu = targets.sigma_t / per_t_mu[r]
         res = run(f"pass {n_pass}: check", kn, t_mu, r * t_mu)
         residuals = residuals_of(res)
@@ -326,6 +336,9 @@ def main(argv=None):
     print("standard errors from the seed scatter (relative): " +
           ", ".join(f"{k} {u[k]:.1%}" if u[k] is not None else f"{k} n/a"
                     for k in ("kn_rel", "t_mu_rel", "c_mu_rel")) +
+          (f"; c_mu +- {u['c_mu_sd']:.3g} N" if u["c_mu_sd"] is not None else "") +
+          (f"; dq/dr {u['dq_dr']:.3g} (UCS/sigma_t per unit c_mu/t_mu)"
+           if u["dq_dr"] is not None else "") +
           ("" if a.seeds > 1 else " (one seed: no scatter measured; use --seeds 3)"))
     print(include_file(out / "params.in", result, targets,
                        f"({a.envelope} envelope, {a.tension} tension, {a.size} specimens)"))

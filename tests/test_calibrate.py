@@ -179,6 +179,25 @@ def test_the_search_stops_at_the_scatter_and_reports_it():
     assert len(steps) <= 3 * len({r["what"].split(":")[0] for r in res["record"]})
 
 
+def test_c_mu_zero_within_the_scatter_is_probed_for_what_it_hides():
+    """When c_mu = 0 already meets UCS/sigma_t within the scatter, one probe at
+    c_mu/t_mu = 0.25 gives the slope, and the result states the c_mu the scatter hides:
+    r_sd = q q_rel / (dq/dr), c_mu_sd = r_sd t_mu."""
+    m = jittered(1.5e8, 700.0, 0.0, ())
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), jittered, tol=0.02,
+                        stream=io.StringIO())
+    assert res["params"]["c_mu"] == 0.0
+    assert any(r["what"].endswith("c_mu/t_mu = 0.25") for r in res["record"])
+    u = res["uncertainty"]
+    probe = [r for r in res["record"] if r["what"].endswith("c_mu/t_mu = 0.25")][-1]["result"]
+    first = [r for r in res["record"] if r["what"].endswith("c_mu = 0")][-1]["result"]
+    slope = (probe["ucs"] / probe["sigma_t"] - first["ucs"] / first["sigma_t"]) / 0.25
+    assert u["dq_dr"] == pytest.approx(slope)
+    q = res["results"]["ucs"] / res["results"]["sigma_t"]
+    assert u["c_mu_sd"] == pytest.approx(q * u["q_rel"] / slope * res["params"]["t_mu"])
+    assert u["c_mu_rel"] is None
+
+
 @pytest.mark.long
 def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
     """Synthetic targets from the small specimens at kn 1.5e8, t_mu 700, c_mu 175: the
