@@ -21,7 +21,9 @@ Steps: (1) kn from E; (2) r from UCS/sigma_t by regula falsi on [0, r_max], afte
 that the target lies between the ratios at the ends, else an error that says what to
 change; (3) t_mu = sigma_t target / (sigma_t per unit t_mu at r), c_mu = r t_mu; (4) a
 check run. While a residual is above tol, another pass from the checked kn and t_mu (the
-ratio drifts a little with t_mu/kn: 3.0, 3.6, 4.0 at t_mu 250, 500, 1000 N, c_mu = 0).
+ratio drifts a little with t_mu/kn: 3.0, 3.6, 4.0 at t_mu 250, 500, 1000 N, c_mu = 0); kn
+is then the check's correction, not E at c_mu = 0 again (E rises by a few % with c_mu:
+bonds slide less on the rise, 60.3 against 63.9 MPa at c_mu 0 and 355 N).
 """
 from __future__ import annotations
 
@@ -119,7 +121,11 @@ def rel_noise(res, name) -> float:
 
 
 def ratio_noise(res) -> float:
-    """Relative standard error of UCS/sigma_t from those of its two means."""
+    """Relative standard error of UCS/sigma_t: from the scatter of the ratio over the seeds
+    (q_sd_rel, lab_measure) when given, else from those of its two means as if they were
+    independent (an upper bound when they rise and fall together)."""
+    if "q_sd_rel" in res:
+        return res["q_sd_rel"] / res.get("n_seeds", 1) ** 0.5
     return (rel_noise(res, "ucs") ** 2 + rel_noise(res, "sigma_t") ** 2) ** 0.5
 
 
@@ -193,9 +199,10 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
     q_target = targets.ucs / targets.sigma_t
     kn, t_mu, first = kn0, t_mu0, None
     for n_pass in range(1, max_passes + 1):
-        if first is None:  # (1) kn from E
+        if first is None:  # (1) kn from E (in later passes kn is the check's correction)
             first = run(f"pass {n_pass}: c_mu = 0", kn, t_mu, 0.0)
-            kn *= targets.E / first["E"]
+            if n_pass == 1:
+                kn *= targets.E / first["E"]
         per_t_mu = {0.0: first["sigma_t"] / t_mu}
 
         q_lo = first["ucs"] / first["sigma_t"]
@@ -294,6 +301,14 @@ def lab_measure(out, size="small", envelope="shifted", tension="direct", nprocs=
                                                   (len(v) - 1)) ** 0.5)
         if seeds > 1:
             result["n_seeds"] = seeds
+            if values["ucs"] and values["sigma_t"]:
+                # the ratio's own scatter: UCS and sigma_t of one packing rise and fall
+                # together (a stronger packing is stronger in both), so it is smaller than
+                # their scatters would give independently
+                q = [u / t for u, t in zip(values["ucs"], values["sigma_t"])]
+                qm = sum(q) / len(q)
+                result["q_sd_rel"] = float((sum((x - qm) ** 2 for x in q) /
+                                            (len(q) - 1)) ** 0.5 / qm)
         result.update(steps)
         return result
     return measure
@@ -312,6 +327,9 @@ def main(argv=None):
     p.add_argument("--tol", type=float, default=0.05)
     p.add_argument("--r-max", type=float, default=2.0, help="largest c_mu/t_mu tried")
     p.add_argument("--np", type=int, default=1)
+    p.add_argument("--noise-k", type=float, default=2.0,
+                   help="accept a target within this many standard errors of the seed mean "
+                        "when that is wider than --tol (0: --tol alone)")
     p.add_argument("--seeds", type=int, default=1,
                    help="specimen seeds per evaluation (their mean; the scatter sets the "
                         "tolerance of the c_mu search and the uncertainties)")
@@ -326,7 +344,7 @@ def main(argv=None):
             raise CalibrationError(f"--seeds {a.seeds}: give 1 or more specimen seeds")
         result = calibrate(targets, lab_measure(out, a.size, a.envelope, a.tension, a.np,
                                                 a.seeds),
-                           r_max=a.r_max, tol=a.tol, record=record)
+                           r_max=a.r_max, tol=a.tol, record=record, noise_k=a.noise_k)
     except CalibrationError as err:
         (out / "record.json").write_text(json.dumps({"error": str(err), "record": record},
                                                     indent=1) + "\n")

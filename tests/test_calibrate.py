@@ -200,16 +200,19 @@ def test_c_mu_zero_within_the_scatter_is_probed_for_what_it_hides():
 
 @pytest.mark.long
 def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
-    """Synthetic targets from the small specimens at kn 1.5e8, t_mu 700, c_mu 175: the
-    driver must meet them within 5 % and find kn and t_mu within 5 % (about 13 runs of
-    15-60 s each here). c_mu is not identifiable to 5 % from these specimens: UCS scatters
-    by 5-10 % from one crack path to the next while it rises only as about c_mu^0.3 here,
-    so a 5 % UCS band holds c_mu from below 175 to above 350 N (runs found 361 N and 290 N,
-    every target met within 3.6 %; tension2d/README.md)."""
-    measure = cal.lab_measure(tmp_path, size="small")
-    known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 175.0}
+    """Synthetic targets from the small specimens of seeds 1-3 (their means) at kn 1.5e8,
+    t_mu 700, c_mu 350 N (c_mu/t_mu = 0.5, inside the range where UCS/sigma_t rises with
+    it): the driver, on the same three seeds, must meet the targets within its tolerances
+    (5 %, or two standard errors of the seed mean where that is wider), find kn and t_mu
+    within 5 % and c_mu within three of the standard errors it reports from the seed
+    scatter (about 20 %: c_mu is not recovered to 5 % on these specimens; about 36 runs of
+    1-8 s; tension2d/README.md has the measured runs). At c_mu/t_mu = 0.25 the targets do
+    not pin c_mu at all (c_mu = 0 with a larger t_mu meets them), which the README records."""
+    measure = cal.lab_measure(tmp_path, size="small", seeds=3)
+    known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 350.0}
     m = measure(known["kn"], known["t_mu"], known["c_mu"], ("compression", "tension"))
     res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), measure, tol=0.05)
-    assert max(abs(v) for v in res["residuals"].values()) <= 0.05
+    assert all(abs(v) <= res["tolerances"][k] for k, v in res["residuals"].items())
     for name in ("kn", "t_mu"):
         assert res["params"][name] == pytest.approx(known[name], rel=0.05), res
+    assert abs(res["params"]["c_mu"] - known["c_mu"]) <= 3 * res["uncertainty"]["c_mu_sd"], res
