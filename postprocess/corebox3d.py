@@ -68,15 +68,28 @@ def positions(frame) -> dict:
             "radius": frame["radius"]}
 
 
-def axial_profile(initial, final, core_length, n_bins, surface):
-    """Mean lateral (x, y) displacement per bin of initial z, for all and surface spheres."""
+def ejected(final, core_radius, core_length) -> np.ndarray:
+    """Spheres thrown out of the core box: centre beyond 1.5 R sideways (the side walls
+    stand at 1.2 R), above 2.5 R (the walls reach R), or beyond an end wall by more than R.
+    They are counted, and left out of the profile and the pictures (one sphere half a metre
+    away would move a bin's mean by a millimetre and the pictures' frame by metres)."""
+    x, y, z = final["x"].T
+    return (np.abs(x) > 1.5 * core_radius) | (y > 2.5 * core_radius) | \
+        (np.abs(z) > 0.5 * core_length + core_radius)
+
+
+def axial_profile(initial, final, core_length, n_bins, surface, keep=None):
+    """Mean lateral (x, y) displacement per bin of initial z, for all and surface spheres
+    (those in `keep`, default all)."""
+    keep = np.ones(len(initial["id"]), bool) if keep is None else keep
     lateral = np.hypot(*(final["x"][:, :2] - initial["x"][:, :2]).T)
     edges = np.linspace(-core_length / 2, core_length / 2, n_bins + 1)
     k = np.clip(np.digitize(initial["x"][:, 2], edges) - 1, 0, n_bins - 1)
-    mean_all = np.array([lateral[k == i].mean() if np.any(k == i) else np.nan
-                         for i in range(n_bins)])
-    mean_surface = np.array([lateral[(k == i) & surface].mean()
-                             if np.any((k == i) & surface) else np.nan for i in range(n_bins)])
+    mean_all = np.array([lateral[(k == i) & keep].mean() if np.any((k == i) & keep)
+                         else np.nan for i in range(n_bins)])
+    mean_surface = np.array([lateral[(k == i) & surface & keep].mean()
+                             if np.any((k == i) & surface & keep) else np.nan
+                             for i in range(n_bins)])
     return edges, mean_all, mean_surface, lateral
 
 
@@ -206,8 +219,9 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         raise ValueError(f"{run_dir}: particles were lost between the first and last frame")
     d_mean = 2 * float(initial["radius"].mean())
     surface = np.hypot(*initial["x"][:, :2].T) + initial["radius"] > core_radius - 0.5 * d_mean
+    out = ejected(final, core_radius, core_length)
     edges, mean_all, mean_surface, lateral = axial_profile(initial, final, core_length,
-                                                           n_bins, surface)
+                                                           n_bins, surface, ~out)
     bond_frames = read_bond_frames(run_dir / f"bonds.{tag}.txt")
     if len(bond_frames) < 2:
         raise ValueError(f"{run_dir}: bonds.{tag}.txt has {len(bond_frames)} frame(s), needs 2")
@@ -232,14 +246,16 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         "lateral_displacement_mean_m": mean_all.tolist(),
         "lateral_displacement_surface_mean_m": mean_surface.tolist(),
         "lateral_displacement_max_bin_z_m": float(0.5 * (edges[k_max] + edges[k_max + 1])),
-        "lateral_displacement_max_m": float(lateral.max()),
+        "lateral_displacement_max_m": float(lateral[~out].max()),
+        "ejected_spheres": int(out.sum()),
         "ends": end_measures(mean_all),
         "surface": crack,
     }
     write_results(run_dir / results_name, results)
     if pictures:
-        plot_states(initial, final, displacement, core_radius, core_length, mid[on_surface],
-                    crack, run_dir / "corebox_states.png")
+        kept = {k: v[~out] for k, v in initial.items()}, {k: v[~out] for k, v in final.items()}
+        plot_states(kept[0], kept[1], displacement[~out], core_radius, core_length,
+                    mid[on_surface], crack, run_dir / "corebox_states.png")
         plot_profile(edges, mean_all, mean_surface, run_dir / "corebox_profile.png")
         for name in ("corebox_states.png", "corebox_profile.png"):
             gallery.shrink(run_dir / name)
@@ -266,7 +282,8 @@ def main(argv=None):
                 a.results)
     print(f"{r['particles']} spheres, {r['bonds_at_start']} bonds, {r['bonds_broken']} broken; "
           f"{r['surface']['broken_surface_bonds']} on the lateral surface; linear crack: "
-          f"{r['surface']['linear_crack_along_axis']}; ends/middle: {r['ends']}")
+          f"{r['surface']['linear_crack_along_axis']}; ends/middle: {r['ends']}; "
+          f"{r['ejected_spheres']} thrown out of the box (left out of profile and pictures)")
 
 
 if __name__ == "__main__":

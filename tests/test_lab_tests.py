@@ -182,3 +182,20 @@ def test_unknown_test_or_envelope_is_an_error(tmp_path):
         lab_tests.run_test("shear", {}, tmp_path, {}, "tiny")
     with pytest.raises(ValueError, match="envelope 'round' is not one of shifted"):
         lab_tests.run_test("tension", {}, tmp_path, {}, "tiny", envelope="round")
+
+
+@pytest.mark.long
+def test_brazilian_disk_splits_along_the_loaded_diameter(tmp_path, liggghts_bin):
+    """The known answer of the Brazilian test (elastic disk under diametral load: the
+    tensile stress across the loaded diameter is the largest, so the crack runs along it):
+    the reduced 30 mm disk between the ISRM jaws, t_mu = c_mu = 500 N, breaks in tension,
+    mostly within D/6 of the loaded diameter and over most of its height, and the load
+    drops when it splits (about 30 s)."""
+    specimens = lab_tests.prepare_specimens(tmp_path, "reduced", liggghts_bin)
+    res = lab_tests.run_test("brazilian", {"t_mu": 500, "c_mu": 500}, tmp_path / "runs" / "b",
+                             specimens, "reduced", liggghts=liggghts_bin)
+    assert res["loading"] == "jaws" and res["split_drop"]
+    assert res["broken_tension_events"] > 10 * max(res["broken_shear_events"], 1)
+    # breaks spread uniformly over the disk would put 42 % in the band
+    assert res["crack_band_fraction"] >= 0.7
+    assert res["crack_length_fraction"] >= 0.8
