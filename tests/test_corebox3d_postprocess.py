@@ -133,3 +133,17 @@ def test_mismatched_bond_frames_are_an_error(tmp_path):
     (tmp_path / "bonds.0.txt").write_text(text)
     with pytest.raises(ValueError, match="do not match"):
         corebox3d.analyse(tmp_path, R, L, pictures=False)
+
+
+def test_spheres_thrown_out_of_the_box_are_counted_and_left_out_of_the_profile():
+    # four spheres: one at rest in the core, one that moved 1 mm sideways, one thrown
+    # 0.5 m up and one past an end wall; the profile's single bin sees only the first two
+    initial = {"id": np.arange(4), "x": np.zeros((4, 3)), "radius": np.full(4, D / 2)}
+    final = {"id": np.arange(4), "x": np.array([[0, 0, 0], [1e-3, 0, 0], [0, 0.5, 0],
+                                                [0, 0, L / 2 + 1.5 * R]]), "radius": initial["radius"]}
+    out = corebox3d.ejected(final, R, L)
+    assert out.tolist() == [False, False, True, True]
+    edges, mean_all, mean_surface, lateral = corebox3d.axial_profile(
+        initial, final, L, 1, np.ones(4, bool), ~out)
+    assert mean_all[0] == pytest.approx(0.5e-3)
+    assert mean_surface[0] == pytest.approx(0.5e-3)
