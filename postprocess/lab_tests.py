@@ -11,7 +11,9 @@ A series runs every test for every envelope and (t_mu, c_mu) pair, writes DIR/re
 Strengths, per unit thickness, in kN/m2:
 - UCS: the peak of in.compression2d's stress;
 - sigma_t (direct): the peak of in.tension2d's grip stress;
-- sigma_t (Brazilian): 2 P_peak / (pi D), in.brazilian2d's sigma_kPa column;
+- sigma_t (Brazilian): 2 P / (pi D), in.brazilian2d's sigma_kPa column, at the splitting
+  load (the peak before the first drop of 30 %: splitting_peak), loaded through curved jaws
+  of 1.5 times the disk's radius (ISRM; extra={"loading": "flat"} for platens);
 - E: the compression curve's least-squares slope between 10 % and 40 % of the UCS, on the
   rise before the peak (the tangent modulus of the linear part; 2D, MPa).
 """
@@ -29,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # slaking_tools
 from compression2d import read_curve  # noqa: E402
 from results import write_results  # noqa: E402
 
@@ -78,6 +81,24 @@ def peak(curve, column="stress_kPa") -> dict:
             "peak_at_end": bool(k == len(curve[column]) - 1)}
 
 
+def splitting_peak(curve, drop=0.3, column="stress_kPa") -> dict:
+    """The Brazilian splitting load: the highest stress before the curve first falls below
+    (1 - drop) times its running maximum, once that maximum has reached half the global
+    one (the diametral crack opening; earlier drops are start-up transients). Between the jaws
+    the two halves are wedged and may carry a rising load again after that; the global
+    maximum is kept as peak_max_kPa. Without such a drop it is the global maximum."""
+    s = np.asarray(curve[column], float)
+    running = np.maximum.accumulate(s)
+    # drops from a running maximum of at least half the global one: not the start-up
+    # transient of the first contacts
+    fell = np.nonzero((s < (1 - drop) * running) & (running >= 0.5 * s.max()))[0]
+    end = int(fell[0]) if len(fell) else len(s)
+    k = int(np.argmax(s[:end]))
+    return {"strength_kPa": float(s[k]), "strain_at_peak": float(curve["strain"][k]),
+            "peak_at_end": bool(k == len(s) - 1), "split_drop": bool(len(fell)),
+            "peak_max_kPa": float(s.max())}
+
+
 def modulus_MPa(curve, lo=0.1, hi=0.4) -> float:
     """Slope of stress against strain on the rise before the peak, between lo and hi times
     the peak stress (rows from the first one at or above lo*peak to the last one below
@@ -100,11 +121,72 @@ def brazilian_sigma_t(peak_force_per_m, diameter) -> float:
     return 2.0 * peak_force_per_m / (np.pi * diameter) / 1000.0
 
 
+def geometry_vars(run_dir) -> dict:
+    """The `variable NAME STYLE VALUE` lines of a scene's geometry.vars."""
+    out = {}
+    for line in (Path(run_dir) / "geometry.vars").read_text().splitlines():
+        w = line.split()
+        if len(w) == 4 and w[0] == "variable":
+            try:
+                out[w[1]] = float(w[3])
+            except ValueError:
+                out[w[1]] = w[3]
+    return out
+
+
+def brazilian_crack(frame, x_mid, diameter, band=1.0 / 6.0) -> dict:
+    """Where a Brazilian disk broke, from the final dump (per-atom bond events, fragments):
+    - crack_band_fraction: the share of all bond breaks (tension and shear) whose atom lies
+      within band * D of the loaded diameter x = x_mid; breaks spread uniformly over the
+      disk's area give (2/pi)(asin(2 band) + 2 band sqrt(1 - 4 band^2)) = 0.42 for band
+      1/6, a crack along the loaded diameter close to 1, and so does crushing under the
+      jaws, whose contact arcs lie inside the band too (crack_length_fraction tells them
+      apart);
+    - crack_band_tension_fraction: the same for the tensile breaks alone;
+    - crack_length_fraction: the share of 20 rows across the disk's height that hold a
+      break inside the band: a crack through the disk covers most rows, crushing at the
+      jaws only the rows next to them;
+    - split: the two heaviest fragments each hold >= 25 % of the mass and lie on opposite
+      sides of the loaded diameter (their mass centres), with their mass fractions."""
+    x = frame["x"] - x_mid
+    tension = frame.get("v_events_broken_tension", np.zeros_like(x))
+    shear = frame.get("v_events_broken_shear", np.zeros_like(x))
+    n_t = float(tension.sum())
+    events = tension + shear
+    n_all = float(events.sum())
+    inside = np.abs(x) <= band * diameter
+    y = frame["y"]
+    rows = np.clip(((y - y.min()) / (y.max() - y.min() + 1e-12) * 20).astype(int), 0, 19)
+    rows_hit = np.unique(rows[inside & (events > 0)])
+    mass = frame["radius"] ** 2
+    frag = frame["c_fragments[1]"].astype(int)
+    ids, inverse = np.unique(frag, return_inverse=True)
+    m_frag = np.bincount(inverse, weights=mass) / mass.sum()
+    order = np.argsort(m_frag)[::-1]
+    out = {"broken_tension_events": n_t, "broken_shear_events": float(shear.sum()),
+           "crack_band_fraction": float(events[inside].sum()) / n_all if n_all else 0.0,
+           "crack_band_tension_fraction": float(tension[inside].sum()) / n_t if n_t else 0.0,
+           "crack_length_fraction": len(rows_hit) / 20.0, "crack_band_halfwidth": band,
+           "largest_fragments": [float(m) for m in m_frag[order[:2]]]}
+    split = False
+    if len(order) >= 2 and m_frag[order[1]] >= 0.25:
+        xm = [np.average(x[inverse == k], weights=mass[inverse == k]) for k in order[:2]]
+        split = bool(xm[0] * xm[1] < 0)
+    out["split"] = split
+    return out
+
+
 def analyse(kind, run_dir) -> dict:
     curve = read_curve(run_dir)
-    out = peak(curve)
+    out = splitting_peak(curve) if kind == "brazilian" else peak(curve)
     if kind == "compression":
         out["E_MPa"] = modulus_MPa(curve)
+    final = Path(run_dir) / "dump.final.particles"
+    if kind == "brazilian" and final.exists():
+        from slaking_tools.readers import read_dump
+        g = geometry_vars(run_dir)
+        out["loading"] = g.get("loading", "flat")
+        out.update(brazilian_crack(read_dump(final)[-1], g["x_mid"], g["diameter0"]))
     frag = Path(run_dir) / "fragments.txt"
     if frag.exists():
         words = frag.read_text().split()
@@ -114,15 +196,17 @@ def analyse(kind, run_dir) -> dict:
 
 # ------------------------------------------------------------------------ running
 
-def prepare_specimens(root, size="reduced", liggghts=LIGGGHTS) -> dict:
-    """The seeded specimens of `size` in root/specimens_<size> (made once)."""
+def prepare_specimens(root, size="reduced", liggghts=LIGGGHTS, seed=1) -> dict:
+    """The seeded specimens of `size` in root/specimens_<size> (seed 1) or
+    root/specimens_<size>_seed<seed> (made once)."""
     spec = SPECIMENS[size]
     paths = {}
+    folder = f"specimens_{size}" if seed == 1 else f"specimens_{size}_seed{seed}"
     for shape in ("rect", "square"):
-        work = Path(root) / f"specimens_{size}" / shape
+        work = Path(root) / folder / shape
         if not (work / "specimen.data").exists():
             subprocess.run([sys.executable, str(SCENES / "specimen" / "prepare_specimen.py"),
-                            "rect2d", *spec[shape], "--seed", "1", "--workdir", str(work),
+                            "rect2d", *spec[shape], "--seed", str(seed), "--workdir", str(work),
                             "--liggghts", str(liggghts)], check=True, env=mpi_environment(),
                            stdout=subprocess.DEVNULL)
         paths[shape] = work / "specimen.data"
@@ -155,6 +239,13 @@ def run_test(kind, params: dict, run_dir, specimens: dict, size="reduced", envel
         subprocess.run([sys.executable, str(SCENES / "compression2d" / "make_platen_stl.py"),
                         "--half-width", str(variables["platen_half_width"]),
                         "--half-depth", "1.5e-3", "--out", str(run_dir / "platen.stl")],
+                       check=True, stdout=subprocess.DEVNULL)
+    if kind == "brazilian":  # the curved ISRM jaws (loading jaws, the scene's default)
+        subprocess.run([sys.executable, str(SCENES / "brazilian2d" / "make_jaw_stl.py"),
+                        "--radius", str(0.5 * variables["disk_diameter"]),
+                        "--jaw-ratio", str((extra or {}).get("jaw_ratio", 1.5)),
+                        "--half-angle", str((extra or {}).get("jaw_half_angle", 30)),
+                        "--half-depth", "1.5e-3", "--outdir", str(run_dir)],
                        check=True, stdout=subprocess.DEVNULL)
     if kind == "compression":
         variables["contact_file"] = "../common/contact_bond.in"

@@ -126,18 +126,93 @@ def test_include_file_sets_the_parameters_of_a_scene(tmp_path, run_liggghts):
     assert "got kn 2.5e+08 t_mu 321 c_mu 7" in run.output
 
 
+def jittered(kn, t_mu, c_mu, tests, amplitude=0.04, n_seeds=3, sd=0.06):
+    """The synthetic model as the mean over n_seeds specimens: UCS off by a deterministic
+    jitter of up to +-amplitude (a function of the parameters, like a crack-path lottery),
+    with the seed scatter sd (relative) reported as lab_measure(seeds=3) does."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] *= 1 + amplitude * np.sin(1e3 * c_mu / t_mu + 7.0 * np.log(t_mu))
+    m.update({"ucs_sd": sd * m["ucs"], "sigma_t_sd": sd * m["sigma_t"], "E_sd": 0.0,
+              "n_seeds": n_seeds})
+    return m
+
+
+def test_uncertainty_of_a_known_slope():
+    # q = 3.6 at r = 0 and 5.5 at r = 1: dq/dr = 1.9; UCS and sigma_t of 3 seeds with a
+    # relative sd of 6 % each: q's relative standard error 0.06 sqrt(2/3) = 4.9 %
+    res = {"ucs": 450.0, "sigma_t": 100.0, "E": 40.0, "ucs_sd": 27.0, "sigma_t_sd": 6.0,
+           "E_sd": 0.4, "n_seeds": 3}
+    # sigma_t per unit t_mu 0.166 at r = 0, 0.166 e^0.3 at r = 1: dln s/dr = 0.3
+    per_t_mu = {0.0: 0.166, 1.0: 0.166 * np.exp(0.3)}
+    u = cal.uncertainty([(0.0, 3.6), (1.0, 5.5), (2.0, 5.9)], 0.5, 600.0, res, per_t_mu)
+    q_rel = 0.06 * np.sqrt(2.0 / 3.0)
+    dr = 4.5 * q_rel / 1.9
+    t_rel = np.hypot(0.06 / np.sqrt(3), 0.3 * dr)
+    assert u["q_rel"] == pytest.approx(q_rel)
+    assert u["dq_dr"] == pytest.approx(1.9) and u["dlns_dr"] == pytest.approx(0.3)
+    assert u["r_sd"] == pytest.approx(dr)
+    assert u["t_mu_rel"] == pytest.approx(t_rel)
+    assert u["c_mu_rel"] == pytest.approx(np.hypot(dr / 0.5, t_rel))
+    assert u["c_mu_sd"] == pytest.approx(u["c_mu_rel"] * 0.5 * 600.0)
+    assert u["kn_rel"] == pytest.approx(0.01 / np.sqrt(3))
+    # one seed: no scatter, no uncertainty claimed
+    u = cal.uncertainty([(0.0, 3.6), (1.0, 5.5)], 0.5, 600.0, {"ucs": 450.0, "sigma_t": 100.0})
+    assert u["c_mu_rel"] == 0.0 and u["q_rel"] == 0.0 and u["t_mu_rel"] == 0.0
+
+
+def test_the_search_stops_at_the_scatter_and_reports_it():
+    """With a seed scatter larger than the tolerance the ratio search stops within the
+    scatter (fewer runs than chasing the jitter) and the reported errors cover the miss:
+    the known t_mu and c_mu lie within 3 standard errors of the ones found."""
+    kn, t_mu, c_mu = 1.5e8, 700.0, 175.0
+    m = jittered(kn, t_mu, c_mu, ())
+    out = io.StringIO()
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), jittered, tol=0.01,
+                        max_iter=30, max_passes=5, stream=out)
+    u = res["uncertainty"]
+    assert u["q_rel"] == pytest.approx(0.06 * np.sqrt(2.0 / 3.0))
+    assert abs(res["params"]["c_mu"] - c_mu) <= 3 * u["c_mu_sd"]
+    assert abs(res["params"]["t_mu"] / t_mu - 1) <= 3 * u["t_mu_rel"]
+    assert res["params"]["kn"] == pytest.approx(kn, rel=0.01)
+    # the ratio search took at most a few steps per pass
+    steps = [r for r in res["record"] if "c_mu/t_mu" in r["what"]]
+    assert len(steps) <= 3 * len({r["what"].split(":")[0] for r in res["record"]})
+
+
+def test_c_mu_zero_within_the_scatter_is_probed_for_what_it_hides():
+    """When c_mu = 0 already meets UCS/sigma_t within the scatter, one probe at
+    c_mu/t_mu = 0.25 gives the slope, and the result states the c_mu the scatter hides:
+    r_sd = q q_rel / (dq/dr), c_mu_sd = r_sd t_mu."""
+    m = jittered(1.5e8, 700.0, 0.0, ())
+    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), jittered, tol=0.02,
+                        stream=io.StringIO())
+    assert res["params"]["c_mu"] == 0.0
+    assert any(r["what"].endswith("c_mu/t_mu = 0.25") for r in res["record"])
+    u = res["uncertainty"]
+    probe = [r for r in res["record"] if r["what"].endswith("c_mu/t_mu = 0.25")][-1]["result"]
+    first = [r for r in res["record"] if r["what"].endswith("c_mu = 0")][-1]["result"]
+    slope = (probe["ucs"] / probe["sigma_t"] - first["ucs"] / first["sigma_t"]) / 0.25
+    assert u["dq_dr"] == pytest.approx(slope)
+    q = res["results"]["ucs"] / res["results"]["sigma_t"]
+    assert u["c_mu_sd"] == pytest.approx(q * u["q_rel"] / slope * res["params"]["t_mu"])
+    assert u["c_mu_rel"] is None
+
+
 @pytest.mark.long
 def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
-    """Synthetic targets from the small specimens at kn 1.5e8, t_mu 700, c_mu 175: the
-    driver must meet them within 5 % and find kn and t_mu within 5 % (about 13 runs of
-    15-60 s each here). c_mu is not identifiable to 5 % from these specimens: UCS scatters
-    by 5-10 % from one crack path to the next while it rises only as about c_mu^0.3 here,
-    so a 5 % UCS band holds c_mu from below 175 to above 350 N (runs found 361 N and 290 N,
-    every target met within 3.6 %; tension2d/README.md)."""
-    measure = cal.lab_measure(tmp_path, size="small")
-    known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 175.0}
+    """Synthetic targets from the small specimens of seeds 1-3 (their means) at kn 1.5e8,
+    t_mu 700, c_mu 350 N (c_mu/t_mu = 0.5, inside the range where UCS/sigma_t rises with
+    it): the driver, on the same three seeds, must meet the targets within its tolerances
+    (5 %, or two standard errors of the seed mean where that is wider), find kn and t_mu
+    within 5 % and c_mu within three of the standard errors it reports from the seed
+    scatter (about 20 %: c_mu is not recovered to 5 % on these specimens; about 36 runs of
+    1-8 s; tension2d/README.md has the measured runs). At c_mu/t_mu = 0.25 the targets do
+    not pin c_mu at all (c_mu = 0 with a larger t_mu meets them), which the README records."""
+    measure = cal.lab_measure(tmp_path, size="small", seeds=3)
+    known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 350.0}
     m = measure(known["kn"], known["t_mu"], known["c_mu"], ("compression", "tension"))
     res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), measure, tol=0.05)
-    assert max(abs(v) for v in res["residuals"].values()) <= 0.05
+    assert all(abs(v) <= res["tolerances"][k] for k, v in res["residuals"].items())
     for name in ("kn", "t_mu"):
         assert res["params"][name] == pytest.approx(known[name], rel=0.05), res
+    assert abs(res["params"]["c_mu"] - known["c_mu"]) <= 3 * res["uncertainty"]["c_mu_sd"], res
