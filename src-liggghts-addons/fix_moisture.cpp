@@ -65,7 +65,7 @@ FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
   fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
   clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt), advanced_to_(0.),
   inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
-  conducting_local_(0), n_pairs_(0), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
+  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
   x_build_(NULL), r_build_(NULL), nmax_build_(0)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
@@ -321,6 +321,7 @@ void FixMoisture::cache_volumes()
   const int nall = atom->nlocal + atom->nghost;
   volume_.resize(nall);
   for (int i = 0; i < nall; i++) volume_[i] = volume(i);
+  cand_valid_ = false;  // kappa (V_i + V_j) of the candidate pairs
 }
 
 void FixMoisture::pre_force(int)
@@ -345,7 +346,7 @@ void FixMoisture::setup(int)
   if (!(coordination_ > 0.)) {
     // the mean coordination of the conducting network, measured once
     coordination_ = 1.;
-    build_pairs();
+    conduct();
     bigint n_local = 0, n_group = 0;
     for (int i = 0; i < atom->nlocal; i++)
       if (atom->mask[i] & groupbit) n_local++;
@@ -364,7 +365,7 @@ void FixMoisture::setup(int)
       if (logfile) fputs(msg, logfile);
     }
   }
-  build_pairs();
+  conduct();
   last_limit_ = stable_limit();
   if (swelling_) apply_swelling(false);
 }
@@ -440,7 +441,12 @@ void FixMoisture::advance(double t_begin, double dt_water)
   if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
     update_exposure(phase);
 
-  build_pairs();
+  const int nlocal = atom->nlocal;
+  theta_before_.assign(fix_theta_->vector_atom, fix_theta_->vector_atom + nlocal);
+  // the first sub-step's pair fluxes come with this step's conductances (one walk
+  // over the pairs): they depend on theta at its start, not on the sub-step length
+  saturate_and_share(phase, true);
+  conduct();
   const double limit = stable_limit();
   last_limit_ = limit;
   int n = forced_substeps_ ? forced_substeps_ : substeps_needed(dt_water, limit);
@@ -455,17 +461,13 @@ void FixMoisture::advance(double t_begin, double dt_water)
   }
   last_substeps_ = n;
 
-  const int nlocal = atom->nlocal;
-  const double *theta = fix_theta_->vector_atom;
-  theta_before_.assign(theta, theta + nlocal);
-  for (int k = 0; k < n; k++) substep(dt_water/n, phase, k == 0);
-
-  // each particle's phase: swelling while its water content rises
-  theta = fix_theta_->vector_atom;
-  double *ph = fix_phase_->vector_atom;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    ph[i] = theta[i] > theta_before_[i] ? 1. : (theta[i] < theta_before_[i] ? 3. : 0.);
+  for (int k = 0; k < n; k++) {
+    if (k > 0) {
+      saturate_and_share(phase, false);
+      pair_fluxes();
+    }
+    // the last one also sets each particle's phase: swelling while its water content rises
+    finish_substep(dt_water/n, phase, k == n - 1);
   }
   // ghosts current for the bond law of the next step
   fix_theta_->do_forward_comm();
@@ -474,69 +476,143 @@ void FixMoisture::advance(double t_begin, double dt_water)
 }
 
 /* ----------------------------------------------------------------------
-   conducting pairs of this step. A pair straddling two ranks is stored on
-   both (newton off); each rank updates only its own atom. It is counted
-   once, on the rank whose local atom has the larger ID.
+   the candidate pairs: neighbour-list pairs with both atoms in the group,
+   in the list's order, grouped by their first atom, with kappa (V_i + V_j)
+   of C_ij = kappa (V_i + V_j)/r_ij^2 (pair_conductance_rsq). The list, the
+   atom order and the capacities change only at a neighbour build: built
+   again after each one (and when kappa changes, at the setup).
 ------------------------------------------------------------------------- */
 
-void FixMoisture::build_pairs()
+void FixMoisture::build_candidates(double kappa)
 {
-  const int nlocal = atom->nlocal;
-  total_c_.assign(nlocal, 0.);
-  n_pairs_ = 0;
+  rows_.clear();
+  cand_.clear();
   PairGran *pair = static_cast<PairGran*>(force->pair);
   NeighList *list = pair->list;
   NeighList *hlist = pair->listgranhistory;
   const bool with_bonds = bonds_ && hlist && hlist->firstneigh;
-  double **x = atom->x;
-  const double *radius = atom->radius;
   const int *mask = atom->mask;
-  const int *tag = atom->tag;
   const double *vol = volume_.data();
-  double *total = total_c_.data();
-  // C_ij = kappa (V_i + V_j)/r_ij^2 (pair_conductance_rsq)
-  const double kappa = pair_conductance_rsq(diffusivity_, domain->dimension, 1., 0., coordination_, 1.);
-  bigint counted = 0;
   if (list) {
     for (int ii = 0; ii < list->inum; ii++) {
       const int i = list->ilist[ii];
       if (!(mask[i] & groupbit)) continue;
       const int *jlist = list->firstneigh[i];
       const int nj = list->numneigh[i];
-      if (n_pairs_ + nj > static_cast<int>(pair_c_.size())) {
-        const size_t grown = 2*(n_pairs_ + nj);
-        pair_i_.resize(grown);
-        pair_j_.resize(grown);
-        pair_c_.resize(grown);
-      }
-      int *pi = pair_i_.data(), *pj = pair_j_.data();
-      double *pc = pair_c_.data();
+      CandidateRow row;
+      row.i = i;
+      row.begin = static_cast<int>(cand_.size());
       // bond/linear keeps the cohesion flag of a separated pair exactly while its
       // bond is intact (LIGGGHTS keeps the history of flagged pairs only), and
       // clears it when the bond breaks at a gap: read the flags, not the history
-      const int *flags = with_bonds ? hlist->firstneigh[i] : NULL;
-      const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], vi = vol[i];
+      row.flags = with_bonds ? hlist->firstneigh[i] : NULL;
+      if (!with_bonds && static_cast<int>(no_flags_.size()) < nj) no_flags_.assign(nj, 0);
+      const double vi = vol[i];
       for (int jj = 0; jj < nj; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
-        const double rsq = dx*dx + dy*dy + dz*dz;
-        const double radsum = ri + radius[j];
-        // touching pairs conduct whatever their bond; apart, only an intact bond
-        if (rsq >= radsum*radsum &&
-            !(flags && (flags[jj] & LIGGGHTS::ContactModels::CONTACT_COHESION_MODEL))) continue;
         if (!(mask[j] & groupbit)) continue;
-        const double c = kappa*(vi + vol[j])/rsq;
-        pi[n_pairs_] = i;
-        pj[n_pairs_] = j;
-        pc[n_pairs_] = c;
-        n_pairs_++;
-        total[i] += c;
-        if (j < nlocal) total[j] += c;
-        if (j < nlocal || tag[i] > tag[j]) counted++;
+        Candidate c;
+        c.j = j;
+        c.jj = jj;
+        c.kv = kappa*(vi + vol[j]);
+        cand_.push_back(c);
       }
+      row.end = static_cast<int>(cand_.size());
+      if (row.end > row.begin) rows_.push_back(row);
     }
+    // no bonds: no pair conducts apart (all flags clear)
+    if (!with_bonds)
+      for (size_t r = 0; r < rows_.size(); r++) rows_[r].flags = no_flags_.data();
+  }
+  cand_c_.assign(cand_.size(), 0.);
+  cand_kappa_ = kappa;
+  cand_build_ = neighbor->ncalls;
+  cand_valid_ = true;
+}
+
+/* ----------------------------------------------------------------------
+   this step's conductances (touching pairs conduct whatever their bond;
+   apart, only an intact bond), their sum per particle, and the pair fluxes
+   of the first sub-step. A pair straddling two ranks is stored on both
+   (newton off); each rank updates only its own atom. It is counted once,
+   on the rank whose local atom has the larger ID.
+------------------------------------------------------------------------- */
+
+void FixMoisture::conduct()
+{
+  const double kappa = pair_conductance_rsq(diffusivity_, domain->dimension, 1., 0., coordination_, 1.);
+  if (!cand_valid_ || cand_build_ != neighbor->ncalls || kappa != cand_kappa_)
+    build_candidates(kappa);
+  const int nlocal = atom->nlocal;
+  total_c_.assign(nlocal, 0.);
+  flux_.assign(nlocal, 0.);
+  double *total = total_c_.data();
+  double *flux = flux_.data();
+  double *cc = cand_c_.data();
+  const Candidate *cand = cand_.data();
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *tag = atom->tag;
+  const double *theta = fix_theta_->vector_atom;
+  const int cohesion = LIGGGHTS::ContactModels::CONTACT_COHESION_MODEL;
+  bigint counted = 0;
+  for (size_t r = 0; r < rows_.size(); r++) {
+    const CandidateRow &row = rows_[r];
+    const int i = row.i;
+    const int *flags = row.flags;
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], ti = theta[i];
+    const int tag_i = tag[i];
+    double total_i = total[i], flux_i = flux[i];
+    // without branches on the pair's state (touching or not changes from step to
+    // step): a pair that does not conduct adds exactly zero
+    for (int p = row.begin; p < row.end; p++) {
+      const int j = cand[p].j;
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double rsq = dx*dx + dy*dy + dz*dz;
+      const double radsum = ri + radius[j];
+      const int conducts = (rsq < radsum*radsum) | ((flags[cand[p].jj] & cohesion) != 0);
+      // C_ij > 0 (finite: r_ij > 0 for a pair that touches) times 1 or 0
+      const double c = cand[p].kv/rsq*conducts;
+      cc[p] = c;
+      const double q = c*(theta[j] - ti);
+      total_i += c;
+      flux_i += q;
+      if (j < nlocal) {
+        total[j] += c;
+        flux[j] -= q;
+        counted += conducts;
+      } else counted += conducts & (tag_i > tag[j]);
+    }
+    total[i] = total_i;
+    flux[i] = flux_i;
   }
   conducting_local_ = counted;
+}
+
+/* the pair fluxes of a later sub-step, over this step's conducting pairs */
+void FixMoisture::pair_fluxes()
+{
+  const int nlocal = atom->nlocal;
+  flux_.assign(nlocal, 0.);
+  double *flux = flux_.data();
+  const double *cc = cand_c_.data();
+  const Candidate *cand = cand_.data();
+  const double *theta = fix_theta_->vector_atom;
+  for (size_t r = 0; r < rows_.size(); r++) {
+    const CandidateRow &row = rows_[r];
+    const int i = row.i;
+    const double ti = theta[i];
+    double flux_i = flux[i];
+    for (int p = row.begin; p < row.end; p++) {
+      const double c = cc[p];
+      if (c == 0.) continue;
+      const int j = cand[p].j;
+      const double q = c*(theta[j] - ti);
+      flux_i += q;
+      if (j < nlocal) flux[j] -= q;
+    }
+    flux[i] = flux_i;
+  }
 }
 
 bigint FixMoisture::conducting_pairs()
@@ -551,31 +627,42 @@ double FixMoisture::stable_limit()
 {
   const int phase = bath_phase_exposure_;
   const double *exposed = fix_exposed_->vector_atom;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const double *total = total_c_.data();
+  const double *vol = volume_.data();
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const bool wet = phase == BATH_IMMERSED && h_wet_ > 0.;
+  const bool drying = phase == BATH_DRYING;
   double local = HUGE_VAL;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    double c = total_c_[i];
-    const double area = exposed_area(atom->radius[i], domain->dimension);
-    if (phase == BATH_IMMERSED && exposed[i] == EXPOSED_TO_WATER && h_wet_ > 0.) c += h_wet_*area;
-    if (phase == BATH_DRYING && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*area;
-    local = std::min(local, stable_substep(volume_[i], c));
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double c = total[i];
+    if (wet && exposed[i] == EXPOSED_TO_WATER) c += h_wet_*exposed_area(radius[i], dim);
+    if (drying && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*exposed_area(radius[i], dim);
+    const double limit = stable_substep(vol[i], c);
+    local = limit < local ? limit : local;
   }
   double global = HUGE_VAL;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
   return global;
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   a sub-step: the bath saturates the exposed particles (theta = 1 without
+   a transfer coefficient) and the ghosts get theta (saturate_and_share),
+   the pair fluxes (conduct or pair_fluxes), then the surface fluxes and
+   the update (finish_substep)
+------------------------------------------------------------------------- */
 
-void FixMoisture::substep(double dt_sub, int phase, bool ghosts_current)
+void FixMoisture::saturate_and_share(int phase, bool ghosts_current)
 {
   const int nlocal = atom->nlocal;
   double *theta = fix_theta_->vector_atom;
   const double *exposed = fix_exposed_->vector_atom;
   const int *mask = atom->mask;
-  const int dim = domain->dimension;
   const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
-
   if (saturate)
     for (int i = 0; i < nlocal; i++)
       if ((mask[i] & groupbit) && exposed[i] == EXPOSED_TO_WATER) {
@@ -585,31 +672,39 @@ void FixMoisture::substep(double dt_sub, int phase, bool ghosts_current)
   // ghosts hold the values of the last advance (or of the last build) unless a
   // sub-step of this advance or the bath changed them
   if (saturate || !ghosts_current) fix_theta_->do_forward_comm();
-  theta = fix_theta_->vector_atom;
+}
 
-  flux_.assign(nlocal, 0.);
-  for (int p = 0; p < n_pairs_; p++) {
-    const int i = pair_i_[p], j = pair_j_[p];
-    const double q = pair_c_[p]*(theta[j] - theta[i]);
-    flux_[i] += q;
-    if (j < nlocal) flux_[j] -= q;
-  }
+void FixMoisture::finish_substep(double dt_sub, int phase, bool last)
+{
+  const int nlocal = atom->nlocal;
+  double *theta = fix_theta_->vector_atom;
+  const double *exposed = fix_exposed_->vector_atom;
+  const int *mask = atom->mask;
+  const double *radius = atom->radius;
+  const double *vol = volume_.data();
+  double *flux = flux_.data();
+  const int dim = domain->dimension;
+  const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
+
   if ((phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING) {
     const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
     const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
     const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
     for (int i = 0; i < nlocal; i++)
       if ((mask[i] & groupbit) && exposed[i] == want) {
-        const double q = surface_flux(h, exposed_area(atom->radius[i], dim), outside, theta[i]);
-        flux_[i] += q;
+        const double q = surface_flux(h, exposed_area(radius[i], dim), outside, theta[i]);
+        flux[i] += q;
         inflow_ += water_fraction_*dt_sub*q;
       }
   }
+  double *ph = last ? fix_phase_->vector_atom : NULL;
+  const double *before = theta_before_.data();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     // a saturated surface particle stays at 1: the bath supplies what it passes on
-    if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux_[i];
-    else theta[i] += dt_sub*flux_[i]/volume_[i];
+    if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux[i];
+    else theta[i] += dt_sub*flux[i]/vol[i];
+    if (ph) ph[i] = theta[i] > before[i] ? 1. : (theta[i] < before[i] ? 3. : 0.);
   }
 }
 

@@ -58,10 +58,13 @@ class FixMoisture : public Fix {
   double water_time(bigint step) const;
   void rebase_clock(bigint step);
   void advance(double t_begin, double dt_water);
-  void build_pairs();
+  void build_candidates(double kappa);
+  void conduct();
+  void pair_fluxes();
   bigint conducting_pairs();
   double stable_limit();
-  void substep(double dt_sub, int phase, bool ghosts_current);
+  void saturate_and_share(int phase, bool ghosts_current);
+  void finish_substep(double dt_sub, int phase, bool last);
   void update_exposure(int phase);
   void apply_swelling(bool only_changed);
   void store_build_state();
@@ -99,10 +102,24 @@ class FixMoisture : public Fix {
   double inflow_;             // water volume that entered through the surface (local)
   double inflow_restart_;     // global value carried across a restart
 
-  // conducting pairs of this step: local i, j (local or ghost), conductance
-  std::vector<int> pair_i_, pair_j_;
-  std::vector<double> pair_c_;
-  int n_pairs_;               // entries in use
+  // candidate pairs (neighbour-list pairs in the group) since the last neighbour
+  // build, grouped by their local atom i; j local or ghost
+  struct Candidate {
+    int j;                    // the partner
+    int jj;                   // its slot in i's neighbour list (the contact flags)
+    double kv;                // kappa (V_i + V_j): C_ij = kv/r_ij^2
+  };
+  struct CandidateRow {
+    int i, begin, end;        // cand_[begin, end) are i's
+    const int *flags;         // i's contact flags (no bonds: no_flags_, all clear)
+  };
+  std::vector<int> no_flags_;
+  std::vector<CandidateRow> rows_;
+  std::vector<Candidate> cand_;
+  std::vector<double> cand_c_;  // this step's C_ij per candidate, 0: not conducting
+  bool cand_valid_;
+  bigint cand_build_;         // neighbor->ncalls when the candidates were built
+  double cand_kappa_;
   std::vector<double> total_c_, flux_, theta_before_;
   std::vector<double> volume_;  // V_i of owned and ghost atoms since the last build
   int last_substeps_;
