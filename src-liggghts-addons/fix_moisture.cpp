@@ -18,7 +18,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <string>
 
 #include "atom.h"
@@ -550,7 +549,8 @@ void FixMoisture::conduct()
   double *flux = flux_.data();
   double *cc = cand_c_.data();
   const Candidate *cand = cand_.data();
-  double **x = atom->x;
+  // atom->x is one block of 3 doubles per atom (memory->create): x[j] = x0 + 3 j
+  const double *x0 = nlocal + atom->nghost > 0 ? atom->x[0] : NULL;
   const double *radius = atom->radius;
   const int *tag = atom->tag;
   const double *theta = fix_theta_->vector_atom;
@@ -560,14 +560,16 @@ void FixMoisture::conduct()
     const CandidateRow &row = rows_[r];
     const int i = row.i;
     const int *flags = row.flags;
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], ti = theta[i];
+    const double *xip = x0 + 3*static_cast<long>(i);
+    const double xi = xip[0], yi = xip[1], zi = xip[2], ri = radius[i], ti = theta[i];
     const int tag_i = tag[i];
     double total_i = total[i], flux_i = flux[i];
     // without branches on the pair's state (touching or not changes from step to
     // step): a pair that does not conduct adds exactly zero
     for (int p = row.begin; p < row.end; p++) {
       const int j = cand[p].j;
-      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double *xj = x0 + 3*static_cast<long>(j);
+      const double dx = xi - xj[0], dy = yi - xj[1], dz = zi - xj[2];
       const double rsq = dx*dx + dy*dy + dz*dz;
       const double radsum = ri + radius[j];
       const int conducts = (rsq < radsum*radsum) | ((flags[cand[p].jj] & cohesion) != 0);
@@ -784,7 +786,9 @@ void FixMoisture::update_exposure(int phase)
     }
     return reach;
   };
-  std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
+  std::vector<unsigned char> &mine = mine_, &occupied = occupied_;
+  mine.assign(ncell, 0);
+  occupied.resize(ncell);
   int lo[3], hi[3];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -795,36 +799,43 @@ void FixMoisture::update_exposure(int phase)
           const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
           const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
           const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
-          if (cx*cx + cy*cy + cz*cz <= reach*reach) mine[cell_of(ix, iy, iz)] = 1;
+          mine[cell_of(ix, iy, iz)] |= cx*cx + cy*cy + cz*cz <= reach*reach;
         }
   }
   MPI_Allreduce(mine.data(), occupied.data(), static_cast<int>(ncell), MPI_UNSIGNED_CHAR,
                 MPI_MAX, world);
 
-  // flood fill from the border through free cells (the bath: below the level)
+  // flood fill from the border through free cells (the bath: below the level); the
+  // flooded set does not depend on the order cells are visited in: a stack
   const bool immersed = phase == BATH_IMMERSED;
-  auto floodable = [&](int ix, int iy, int iz) {
-    if (occupied[cell_of(ix, iy, iz)]) return false;
-    if (!(immersed && have_level_)) return true;
-    const int iu = up == 1 ? iy : iz;
-    return origin[up] + (iu + 0.5)*s <= level_;
-  };
-  std::vector<unsigned char> flooded(ncell, 0);
-  std::deque<long> queue;
+  std::vector<unsigned char> &flooded = flooded_;
+  flooded.assign(ncell, 0);
+  std::vector<unsigned char> &floodable = free_;  // free, and below the level while immersed
+  floodable.resize(ncell);
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++) {
+      const int iu = up == 1 ? iy : iz;
+      const bool below = !(immersed && have_level_) || origin[up] + (iu + 0.5)*s <= level_;
+      const long row = cell_of(0, iy, iz);
+      for (int ix = 0; ix < nx; ix++) floodable[row + ix] = below && !occupied[row + ix];
+    }
+  std::vector<long> &stack = stack_;
+  stack.clear();
   for (int iz = 0; iz < nz; iz++)
     for (int iy = 0; iy < ny; iy++)
       for (int ix = 0; ix < nx; ix++) {
         const bool border = ix == 0 || iy == 0 || ix == nx-1 || iy == ny-1 ||
                             (dim == 3 && (iz == 0 || iz == nz-1));
-        if (border && floodable(ix, iy, iz)) {
-          flooded[cell_of(ix, iy, iz)] = 1;
-          queue.push_back(cell_of(ix, iy, iz));
+        const long c = cell_of(ix, iy, iz);
+        if (border && floodable[c]) {
+          flooded[c] = 1;
+          stack.push_back(c);
         }
       }
   const int step[3] = { 1, nx, nx*ny };
-  while (!queue.empty()) {
-    const long c = queue.front();
-    queue.pop_front();
+  while (!stack.empty()) {
+    const long c = stack.back();
+    stack.pop_back();
     const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c/nx) % ny);
     const int iz = static_cast<int>(c/(static_cast<long>(nx)*ny));
     const int idx[3] = { ix, iy, iz };
@@ -833,14 +844,26 @@ void FixMoisture::update_exposure(int phase)
         const int nk = idx[k] + sgn;
         if (nk < 0 || nk >= n[k]) continue;
         const long nc = c + sgn*step[k];
-        if (flooded[nc]) continue;
-        int m[3] = { ix, iy, iz };
-        m[k] = nk;
-        if (!floodable(m[0], m[1], m[2])) continue;
+        if (flooded[nc] || !floodable[nc]) continue;
         flooded[nc] = 1;
-        queue.push_back(nc);
+        stack.push_back(nc);
       }
   }
+
+  // cells face-adjacent to a flooded cell
+  std::vector<unsigned char> &wet_side = occupied;  // the occupancy is no longer needed
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++)
+      for (int ix = 0; ix < nx; ix++) {
+        const long c = cell_of(ix, iy, iz);
+        const int idx[3] = { ix, iy, iz };
+        unsigned char hit = 0;
+        for (int k = 0; k < dim; k++) {
+          if (idx[k] > 0) hit |= flooded[c - step[k]];
+          if (idx[k] < n[k] - 1) hit |= flooded[c + step[k]];
+        }
+        wet_side[c] = hit;
+      }
 
   // exposed: a flooded cell face-adjacent to a cell the particle occupies
   const double code = immersed ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
@@ -851,17 +874,12 @@ void FixMoisture::update_exposure(int phase)
     for (int iz = lo[2]; iz <= hi[2] && !hit; iz++)
       for (int iy = lo[1]; iy <= hi[1] && !hit; iy++)
         for (int ix = lo[0]; ix <= hi[0] && !hit; ix++) {
+          const long c = cell_of(ix, iy, iz);
+          if (!wet_side[c]) continue;
           const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
           const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
           const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
-          if (cx*cx + cy*cy + cz*cz > reach*reach) continue;
-          const long c = cell_of(ix, iy, iz);
-          const int idx[3] = { ix, iy, iz };
-          for (int k = 0; k < dim && !hit; k++)
-            for (int sgn = -1; sgn <= 1 && !hit; sgn += 2) {
-              const int nk = idx[k] + sgn;
-              if (nk >= 0 && nk < n[k] && flooded[c + sgn*step[k]]) hit = true;
-            }
+          if (cx*cx + cy*cy + cz*cz <= reach*reach) hit = true;
         }
     if (hit) exposed[i] = code;
   }
@@ -891,20 +909,27 @@ void FixMoisture::apply_swelling(bool only_changed)
   const double cdf = neighbor->contactDistanceFactor;
   const double half_skin = 0.5*neighbor->skin;
   const bool check = nlocal <= nmax_build_;
+  const double *law_theta = swelling_law_.theta.data();
+  const double *law_strain = swelling_law_.strain.data();
+  const size_t law_rows = swelling_law_.theta.size();
+  const bool keep_density = keep_density_;
+  double **const x_build = x_build_;
+  const double *const r_build = r_build_;
   int exceeded = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || dini[i] <= 0. || (only_changed && phase[i] == 0.)) continue;
-    const double r = 0.5*dini[i]*swelling_law_.relative_diameter(theta[i]);
+    const double r = 0.5*dini[i]*SwellingLaw::relative_diameter_of(law_theta, law_strain,
+                                                                  law_rows, theta[i]);
     if (r == radius[i]) continue;
     const double vol = particle_volume(r, dim);
     radius[i] = r;
-    if (keep_density_) rmass[i] = density[i]*vol;
+    if (keep_density) rmass[i] = density[i]*vol;
     else if (density) density[i] = rmass[i]/vol;
     if (check) {
-      const double room = half_skin - cdf*std::max(0., r - r_build_[i]);
-      const double dx = x[i][0] - x_build_[i][0];
-      const double dy = x[i][1] - x_build_[i][1];
-      const double dz = x[i][2] - x_build_[i][2];
+      const double room = half_skin - cdf*std::max(0., r - r_build[i]);
+      const double dx = x[i][0] - x_build[i][0];
+      const double dy = x[i][1] - x_build[i][1];
+      const double dz = x[i][2] - x_build[i][2];
       if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
     }
   }

@@ -125,6 +125,8 @@ class FixMoisture : public Fix {
   int last_substeps_;
   double last_limit_;
   bigint conducting_local_;   // conducting pairs counted on this rank
+  std::vector<unsigned char> mine_, occupied_, free_, flooded_;  // exposure grid, kept
+  std::vector<long> stack_;   // of the exposure flood fill
   int bath_phase_exposure_;   // phase the exposure was computed for
   bigint exposure_step_;
   bool bonds_;                // cohesion bond/linear: separated pairs conduct while bonded

@@ -169,12 +169,20 @@ struct SwellingLaw {
 
   double relative_diameter(double th) const
   {
-    const size_t n = theta.size();
+    return relative_diameter_of(theta.data(), strain.data(), theta.size(), th);
+  }
+
+  // the same on raw rows (a caller's loop keeps them in registers)
+  static double relative_diameter_of(const double *theta, const double *strain, size_t n,
+                                     double th)
+  {
     if (th <= theta[0]) return 1. + strain[0];
     if (th >= theta[n-1]) return 1. + strain[n-1];
     size_t k = 1;
     while (theta[k] < th) k++;
-    const double w = (th - theta[k-1])/(theta[k] - theta[k-1]);
+    const double span = theta[k] - theta[k-1];
+    // x/1 == x exactly: the linear law (one row pair over [0, 1]) needs no division
+    const double w = span == 1. ? th - theta[k-1] : (th - theta[k-1])/span;
     return 1. + strain[k-1] + w*(strain[k] - strain[k-1]);
   }
 
