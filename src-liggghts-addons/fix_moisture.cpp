@@ -549,8 +549,7 @@ void FixMoisture::conduct()
   double *flux = flux_.data();
   double *cc = cand_c_.data();
   const Candidate *cand = cand_.data();
-  // atom->x is one block of 3 doubles per atom (memory->create): x[j] = x0 + 3 j
-  const double *x0 = nlocal + atom->nghost > 0 ? atom->x[0] : NULL;
+  double **x = atom->x;
   const double *radius = atom->radius;
   const int *tag = atom->tag;
   const double *theta = fix_theta_->vector_atom;
@@ -560,16 +559,14 @@ void FixMoisture::conduct()
     const CandidateRow &row = rows_[r];
     const int i = row.i;
     const int *flags = row.flags;
-    const double *xip = x0 + 3*static_cast<long>(i);
-    const double xi = xip[0], yi = xip[1], zi = xip[2], ri = radius[i], ti = theta[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], ti = theta[i];
     const int tag_i = tag[i];
     double total_i = total[i], flux_i = flux[i];
     // without branches on the pair's state (touching or not changes from step to
     // step): a pair that does not conduct adds exactly zero
     for (int p = row.begin; p < row.end; p++) {
       const int j = cand[p].j;
-      const double *xj = x0 + 3*static_cast<long>(j);
-      const double dx = xi - xj[0], dy = yi - xj[1], dz = zi - xj[2];
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx*dx + dy*dy + dz*dz;
       const double radsum = ri + radius[j];
       const int conducts = (rsq < radsum*radsum) | ((flags[cand[p].jj] & cohesion) != 0);
