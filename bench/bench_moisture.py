@@ -14,10 +14,17 @@ each and the median of the per-round ratios to `none` are reported:
   bath_soft   bath, with wet bond strengths (the bond law reads theta per bond)
 
     /usr/bin/python3 bench/bench_moisture.py --n 60 --steps 2000 --reps 3
+
+Two builds side by side (each variant runs on each binary in turn, every round; the
+ratios are to `none` on the same binary and round):
+
+    nice -n 10 /usr/bin/python3 bench/bench_moisture.py --reps 5 \
+        --binary before=/tmp/liggghts_before --binary after=build/liggghts
 """
 import argparse
 import json
 import re
+import resource
 import statistics
 import sys
 import tempfile
@@ -93,26 +100,51 @@ def loop_time(run):
     return float(times[-1])
 
 
+def child_cpu_s():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=60)
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--variants", default=",".join(VARIANTS))
+    ap.add_argument("--binary", action="append", default=[], metavar="NAME=PATH",
+                    help="a build to time (repeatable); default: ours, named 'ours'")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     names = args.variants.split(",")
-    times = {v: [] for v in names}
+    binaries = {name: str(Path(path).resolve()) for name, path in
+                (b.split("=", 1) for b in args.binary)} or {"ours": str(harness.OUR_BINARY)}
+    times = {(b, v): [] for b in binaries for v in names}
+    cpu = {(b, v): [] for b in binaries for v in names}
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(args.reps):
             for v in names:
-                run = harness.run(scene(args.n, args.steps, v), Path(tmp) / f"{v}_{rep}")
-                times[v].append(loop_time(run))
-    result = {"lattice": f"{args.n} x {args.n} hexagonal cells", "steps": args.steps, "reps": args.reps,
-              "median_loop_s": {v: statistics.median(t) for v, t in times.items()}}
-    if "none" in times:
-        result["median_ratio_to_none"] = {
-            v: statistics.median(t / b for t, b in zip(times[v], times["none"])) for v in names}
+                for b, path in binaries.items():
+                    before = child_cpu_s()
+                    run = harness.run(scene(args.n, args.steps, v), Path(tmp) / f"{b}_{v}_{rep}",
+                                      binary=Path(path))
+                    cpu[(b, v)].append(child_cpu_s() - before)
+                    times[(b, v)].append(loop_time(run))
+    result = {"lattice": f"{args.n} x {args.n} hexagonal cells", "steps": args.steps,
+              "reps": args.reps, "binaries": binaries, "builds": {}}
+    for b in binaries:
+        res = {"median_loop_s": {v: statistics.median(times[(b, v)]) for v in names},
+               "loop_s": {v: times[(b, v)] for v in names}}
+        if "none" in names:
+            res["median_ratio_to_none"] = {
+                v: statistics.median(t / n for t, n in zip(times[(b, v)], times[(b, "none")]))
+                for v in names}
+            # CPU time of the whole process (setup included): not slowed by waiting for a core
+            res["median_cpu_ratio_to_none"] = {
+                v: statistics.median(t / n for t, n in zip(cpu[(b, v)], cpu[(b, "none")]))
+                for v in names}
+        result["builds"][b] = res
+    if len(binaries) == 1:  # the single-build layout of earlier results
+        result.update(result.pop("builds")[next(iter(binaries))])
     print(json.dumps(result, indent=1))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1) + "\n")

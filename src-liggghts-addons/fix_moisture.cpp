@@ -685,21 +685,20 @@ void FixMoisture::finish_substep(double dt_sub, int phase, bool last)
   const int dim = domain->dimension;
   const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
 
-  if ((phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING) {
-    const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
-    const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
-    const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
-    for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & groupbit) && exposed[i] == want) {
-        const double q = surface_flux(h, exposed_area(radius[i], dim), outside, theta[i]);
-        flux[i] += q;
-        inflow_ += water_fraction_*dt_sub*q;
-      }
-  }
+  // the surface flux through the exposed particles (transfer coefficient h)
+  const bool surface = (phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING;
+  const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
+  const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
+  const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
   double *ph = last ? fix_phase_->vector_atom : NULL;
   const double *before = theta_before_.data();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    if (surface && exposed[i] == want) {
+      const double q = surface_flux(h, exposed_area(radius[i], dim), outside, theta[i]);
+      flux[i] += q;
+      inflow_ += water_fraction_*dt_sub*q;
+    }
     // a saturated surface particle stays at 1: the bath supplies what it passes on
     if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux[i];
     else theta[i] += dt_sub*flux[i]/vol[i];
