@@ -54,3 +54,56 @@ def test_water_from_the_surface_drives_swelling_and_softening(tmp_path, liggghts
     out = subprocess.run([sys.executable, str(REPO / "postprocess" / "moisture2d.py"), str(work),
                           "--speedup", str(S)], check=True, capture_output=True, text=True)
     assert (work / "water.png").exists() and "mean theta" in out.stdout
+
+
+@pytest.mark.parametrize("wet", [0, 1])
+def test_dry_wet_parameter_file_gives_the_dry_or_the_saturated_strength(tmp_path, liggghts_bin, wet):
+    """params_mudstone_dry_wet.in: t_mu is t_mu_dry, or t_mu_wet with -var wet 1, and a -var
+    on the command line still wins."""
+    from slaking_tools import harness
+    params = REPO / "input-scripts" / "common" / "params_mudstone_dry_wet.in"
+    script = (f"include {params}\n"
+              'print "STRENGTHS ${t_mu} ${t_mu_dry} ${t_mu_wet} ${c_mu}"\n')
+    values = {}
+    for name, variables in (("file", {"wet": wet}), ("override", {"wet": wet, "t_mu": 123.5})):
+        run = harness.run(script, tmp_path / name, binary=liggghts_bin, variables=variables)
+        line = [ln for ln in run.output.splitlines() if ln.startswith("STRENGTHS")][0]
+        values[name] = [float(v) for v in line.split()[1:]]
+    t_mu, t_dry, t_wet, c_mu = values["file"]
+    assert 0 <= t_wet <= t_dry and c_mu == 0.0
+    assert t_mu == (t_wet if wet else t_dry)
+    assert values["override"][0] == 123.5
+
+
+def test_water_convergence_reports_the_error_against_the_slowest_run(tmp_path):
+    """postprocess/water_convergence.py on made-up counts: the same run at another S has no
+    error, one whose theta is higher by 0.01 everywhere has exactly that error, and its
+    breaks at the phase ends are compared in paper time."""
+    def counts(folder, s, d_offset, broken_scale):
+        folder.mkdir(parents=True)
+        rows = ["# Time-averaged data for fix counts",
+                "# TimeStep v_slake_time v_phase v_cycle v_d_ratio v_d_measured v_bond_count "
+                "v_broken_tension v_broken_shear v_broken_swelling v_broken_shrinking"]
+        for k, t in enumerate(np.linspace(0.0, 8.0, 81)):
+            d = 1 + 0.1 * (0.5 + 0.4 * np.sin(t)) + d_offset
+            bonds = 1000 - round(broken_scale * 10 * t)
+            rows.append(f"{k * 100} {t / s!r} 1 1 {d!r} {d!r} {bonds} 0 0 0 0")
+        (folder / "counts.0.txt").write_text("\n".join(rows) + "\n")
+        (folder / "results.json").write_text(f'{{"speedup": {s}}}\n')
+    counts(tmp_path / "a", 50.0, 0.0, 1.0)
+    counts(tmp_path / "b", 100.0, 0.0, 1.0)
+    counts(tmp_path / "c", 200.0, 0.001, 2.0)
+    out = tmp_path / "conv.json"
+    subprocess.run([sys.executable, str(REPO / "postprocess" / "water_convergence.py"),
+                    str(tmp_path / "c"), str(tmp_path / "a"), str(tmp_path / "b"),
+                    "--json", str(out), "--png", str(tmp_path / "conv.png")],
+                   check=True, capture_output=True, text=True)
+    import json
+    res = json.loads(out.read_text())
+    assert res["reference_S"] == 50.0
+    by_s = {r["S"]: r for r in res["runs"]}
+    assert by_s[100.0]["max_abs_error_mean_theta"] == pytest.approx(0.0, abs=1e-12)
+    assert by_s[200.0]["max_abs_error_mean_theta"] == pytest.approx(0.01, rel=1e-9)
+    assert by_s[50.0]["broken_at"] == {"2": 20, "4": 40, "6": 60, "8": 80}
+    assert by_s[200.0]["broken_rel_error_at"]["8"] == pytest.approx(1.0)
+    assert (tmp_path / "conv.png").exists()
