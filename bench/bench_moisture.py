@@ -20,12 +20,20 @@ ratios are to `none` on the same binary and round):
 
     nice -n 10 /usr/bin/python3 bench/bench_moisture.py --reps 5 \
         --binary before=/tmp/liggghts_before --binary after=build/liggghts
+
+While others share the cores, wall times scatter by a factor of 2 between runs and the
+ratios with them. --perf adds the robust figure: one `perf record` of each variant and
+build, and the share of its samples in fix moisture's own functions (FixMoisture::*),
+which the load slows as much as the rest of the step; the cost relative to the step
+without the fix is share / (1 - share).
 """
 import argparse
 import json
 import re
 import resource
+import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -100,6 +108,25 @@ def loop_time(run):
     return float(times[-1])
 
 
+def perf_share(binary, script, workdir):
+    """Percentage of perf samples in FixMoisture::* functions, and the run's loop time."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.test").write_text(script)
+    data = workdir / "perf.data"
+    run = subprocess.run(["perf", "record", "-F", "2000", "-o", str(data), str(binary), "-in",
+                          "in.test", "-log", "none"], cwd=workdir, stdout=subprocess.PIPE,
+                         stderr=subprocess.DEVNULL, text=True, check=True)
+    report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort",
+                             "symbol", "--stdio"], stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, text=True, check=True).stdout
+    share = 0.0
+    for line in report.splitlines():
+        if "FixMoisture::" in line and not line.lstrip().startswith("#"):
+            share += float(line.split()[0].rstrip("%"))
+    times = LOOP.findall(run.stdout)
+    return share, float(times[-1]) if times else None
+
+
 def child_cpu_s():
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     return usage.ru_utime + usage.ru_stime
@@ -113,8 +140,12 @@ def main():
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--binary", action="append", default=[], metavar="NAME=PATH",
                     help="a build to time (repeatable); default: ours, named 'ours'")
+    ap.add_argument("--perf", action="store_true",
+                    help="also one perf record per variant and build: fix moisture's share")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
+    if args.perf and not shutil.which("perf"):
+        raise SystemExit("--perf needs perf (Debian: linux-perf)")
     names = args.variants.split(",")
     binaries = {name: str(Path(path).resolve()) for name, path in
                 (b.split("=", 1) for b in args.binary)} or {"ours": str(harness.OUR_BINARY)}
@@ -129,6 +160,17 @@ def main():
                                       binary=Path(path))
                     cpu[(b, v)].append(child_cpu_s() - before)
                     times[(b, v)].append(loop_time(run))
+        perf = {}
+        if args.perf:
+            for v in names:
+                if v == "none":
+                    continue
+                for b, path in binaries.items():
+                    share, loop = perf_share(path, scene(args.n, args.steps, v),
+                                             Path(tmp) / f"perf_{b}_{v}")
+                    perf[(b, v)] = {"share_percent": share, "loop_s": loop,
+                                    "cost_vs_step_without_percent":
+                                        100.0 * share / (100.0 - share)}
     result = {"lattice": f"{args.n} x {args.n} hexagonal cells", "steps": args.steps,
               "reps": args.reps, "binaries": binaries, "builds": {}}
     for b in binaries:
@@ -142,6 +184,8 @@ def main():
             res["median_cpu_ratio_to_none"] = {
                 v: statistics.median(t / n for t, n in zip(cpu[(b, v)], cpu[(b, "none")]))
                 for v in names}
+        if perf:
+            res["perf_fix_moisture"] = {v: perf[(b, v)] for v in names if (b, v) in perf}
         result["builds"][b] = res
     if len(binaries) == 1:  # the single-build layout of earlier results
         result.update(result.pop("builds")[next(iter(binaries))])
