@@ -18,7 +18,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <string>
 
 #include "atom.h"
@@ -65,7 +64,7 @@ FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
   fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
   clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt), advanced_to_(0.),
   inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
-  conducting_local_(0), n_pairs_(0), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
+  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
   x_build_(NULL), r_build_(NULL), nmax_build_(0)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
@@ -321,6 +320,7 @@ void FixMoisture::cache_volumes()
   const int nall = atom->nlocal + atom->nghost;
   volume_.resize(nall);
   for (int i = 0; i < nall; i++) volume_[i] = volume(i);
+  cand_valid_ = false;  // kappa (V_i + V_j) of the candidate pairs
 }
 
 void FixMoisture::pre_force(int)
@@ -345,7 +345,7 @@ void FixMoisture::setup(int)
   if (!(coordination_ > 0.)) {
     // the mean coordination of the conducting network, measured once
     coordination_ = 1.;
-    build_pairs();
+    conduct();
     bigint n_local = 0, n_group = 0;
     for (int i = 0; i < atom->nlocal; i++)
       if (atom->mask[i] & groupbit) n_local++;
@@ -364,7 +364,7 @@ void FixMoisture::setup(int)
       if (logfile) fputs(msg, logfile);
     }
   }
-  build_pairs();
+  conduct();
   last_limit_ = stable_limit();
   if (swelling_) apply_swelling(false);
 }
@@ -440,7 +440,12 @@ void FixMoisture::advance(double t_begin, double dt_water)
   if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
     update_exposure(phase);
 
-  build_pairs();
+  const int nlocal = atom->nlocal;
+  theta_before_.assign(fix_theta_->vector_atom, fix_theta_->vector_atom + nlocal);
+  // the first sub-step's pair fluxes come with this step's conductances (one walk
+  // over the pairs): they depend on theta at its start, not on the sub-step length
+  saturate_and_share(phase, true);
+  conduct();
   const double limit = stable_limit();
   last_limit_ = limit;
   int n = forced_substeps_ ? forced_substeps_ : substeps_needed(dt_water, limit);
@@ -455,17 +460,13 @@ void FixMoisture::advance(double t_begin, double dt_water)
   }
   last_substeps_ = n;
 
-  const int nlocal = atom->nlocal;
-  const double *theta = fix_theta_->vector_atom;
-  theta_before_.assign(theta, theta + nlocal);
-  for (int k = 0; k < n; k++) substep(dt_water/n, phase, k == 0);
-
-  // each particle's phase: swelling while its water content rises
-  theta = fix_theta_->vector_atom;
-  double *ph = fix_phase_->vector_atom;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    ph[i] = theta[i] > theta_before_[i] ? 1. : (theta[i] < theta_before_[i] ? 3. : 0.);
+  for (int k = 0; k < n; k++) {
+    if (k > 0) {
+      saturate_and_share(phase, false);
+      pair_fluxes();
+    }
+    // the last one also sets each particle's phase: swelling while its water content rises
+    finish_substep(dt_water/n, phase, k == n - 1);
   }
   // ghosts current for the bond law of the next step
   fix_theta_->do_forward_comm();
@@ -474,69 +475,143 @@ void FixMoisture::advance(double t_begin, double dt_water)
 }
 
 /* ----------------------------------------------------------------------
-   conducting pairs of this step. A pair straddling two ranks is stored on
-   both (newton off); each rank updates only its own atom. It is counted
-   once, on the rank whose local atom has the larger ID.
+   the candidate pairs: neighbour-list pairs with both atoms in the group,
+   in the list's order, grouped by their first atom, with kappa (V_i + V_j)
+   of C_ij = kappa (V_i + V_j)/r_ij^2 (pair_conductance_rsq). The list, the
+   atom order and the capacities change only at a neighbour build: built
+   again after each one (and when kappa changes, at the setup).
 ------------------------------------------------------------------------- */
 
-void FixMoisture::build_pairs()
+void FixMoisture::build_candidates(double kappa)
 {
-  const int nlocal = atom->nlocal;
-  total_c_.assign(nlocal, 0.);
-  n_pairs_ = 0;
+  rows_.clear();
+  cand_.clear();
   PairGran *pair = static_cast<PairGran*>(force->pair);
   NeighList *list = pair->list;
   NeighList *hlist = pair->listgranhistory;
   const bool with_bonds = bonds_ && hlist && hlist->firstneigh;
-  double **x = atom->x;
-  const double *radius = atom->radius;
   const int *mask = atom->mask;
-  const int *tag = atom->tag;
   const double *vol = volume_.data();
-  double *total = total_c_.data();
-  // C_ij = kappa (V_i + V_j)/r_ij^2 (pair_conductance_rsq)
-  const double kappa = pair_conductance_rsq(diffusivity_, domain->dimension, 1., 0., coordination_, 1.);
-  bigint counted = 0;
   if (list) {
     for (int ii = 0; ii < list->inum; ii++) {
       const int i = list->ilist[ii];
       if (!(mask[i] & groupbit)) continue;
       const int *jlist = list->firstneigh[i];
       const int nj = list->numneigh[i];
-      if (n_pairs_ + nj > static_cast<int>(pair_c_.size())) {
-        const size_t grown = 2*(n_pairs_ + nj);
-        pair_i_.resize(grown);
-        pair_j_.resize(grown);
-        pair_c_.resize(grown);
-      }
-      int *pi = pair_i_.data(), *pj = pair_j_.data();
-      double *pc = pair_c_.data();
+      CandidateRow row;
+      row.i = i;
+      row.begin = static_cast<int>(cand_.size());
       // bond/linear keeps the cohesion flag of a separated pair exactly while its
       // bond is intact (LIGGGHTS keeps the history of flagged pairs only), and
       // clears it when the bond breaks at a gap: read the flags, not the history
-      const int *flags = with_bonds ? hlist->firstneigh[i] : NULL;
-      const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], vi = vol[i];
+      row.flags = with_bonds ? hlist->firstneigh[i] : NULL;
+      if (!with_bonds && static_cast<int>(no_flags_.size()) < nj) no_flags_.assign(nj, 0);
+      const double vi = vol[i];
       for (int jj = 0; jj < nj; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
-        const double rsq = dx*dx + dy*dy + dz*dz;
-        const double radsum = ri + radius[j];
-        // touching pairs conduct whatever their bond; apart, only an intact bond
-        if (rsq >= radsum*radsum &&
-            !(flags && (flags[jj] & LIGGGHTS::ContactModels::CONTACT_COHESION_MODEL))) continue;
         if (!(mask[j] & groupbit)) continue;
-        const double c = kappa*(vi + vol[j])/rsq;
-        pi[n_pairs_] = i;
-        pj[n_pairs_] = j;
-        pc[n_pairs_] = c;
-        n_pairs_++;
-        total[i] += c;
-        if (j < nlocal) total[j] += c;
-        if (j < nlocal || tag[i] > tag[j]) counted++;
+        Candidate c;
+        c.j = j;
+        c.jj = jj;
+        c.kv = kappa*(vi + vol[j]);
+        cand_.push_back(c);
       }
+      row.end = static_cast<int>(cand_.size());
+      if (row.end > row.begin) rows_.push_back(row);
     }
+    // no bonds: no pair conducts apart (all flags clear)
+    if (!with_bonds)
+      for (size_t r = 0; r < rows_.size(); r++) rows_[r].flags = no_flags_.data();
+  }
+  cand_c_.assign(cand_.size(), 0.);
+  cand_kappa_ = kappa;
+  cand_build_ = neighbor->ncalls;
+  cand_valid_ = true;
+}
+
+/* ----------------------------------------------------------------------
+   this step's conductances (touching pairs conduct whatever their bond;
+   apart, only an intact bond), their sum per particle, and the pair fluxes
+   of the first sub-step. A pair straddling two ranks is stored on both
+   (newton off); each rank updates only its own atom. It is counted once,
+   on the rank whose local atom has the larger ID.
+------------------------------------------------------------------------- */
+
+void FixMoisture::conduct()
+{
+  const double kappa = pair_conductance_rsq(diffusivity_, domain->dimension, 1., 0., coordination_, 1.);
+  if (!cand_valid_ || cand_build_ != neighbor->ncalls || kappa != cand_kappa_)
+    build_candidates(kappa);
+  const int nlocal = atom->nlocal;
+  total_c_.assign(nlocal, 0.);
+  flux_.assign(nlocal, 0.);
+  double *total = total_c_.data();
+  double *flux = flux_.data();
+  double *cc = cand_c_.data();
+  const Candidate *cand = cand_.data();
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *tag = atom->tag;
+  const double *theta = fix_theta_->vector_atom;
+  const int cohesion = LIGGGHTS::ContactModels::CONTACT_COHESION_MODEL;
+  bigint counted = 0;
+  for (size_t r = 0; r < rows_.size(); r++) {
+    const CandidateRow &row = rows_[r];
+    const int i = row.i;
+    const int *flags = row.flags;
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i], ti = theta[i];
+    const int tag_i = tag[i];
+    double total_i = total[i], flux_i = flux[i];
+    // without branches on the pair's state (touching or not changes from step to
+    // step): a pair that does not conduct adds exactly zero
+    for (int p = row.begin; p < row.end; p++) {
+      const int j = cand[p].j;
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double rsq = dx*dx + dy*dy + dz*dz;
+      const double radsum = ri + radius[j];
+      const int conducts = (rsq < radsum*radsum) | ((flags[cand[p].jj] & cohesion) != 0);
+      // C_ij > 0 (finite: r_ij > 0 for a pair that touches) times 1 or 0
+      const double c = cand[p].kv/rsq*conducts;
+      cc[p] = c;
+      const double q = c*(theta[j] - ti);
+      total_i += c;
+      flux_i += q;
+      if (j < nlocal) {
+        total[j] += c;
+        flux[j] -= q;
+        counted += conducts;
+      } else counted += conducts & (tag_i > tag[j]);
+    }
+    total[i] = total_i;
+    flux[i] = flux_i;
   }
   conducting_local_ = counted;
+}
+
+/* the pair fluxes of a later sub-step, over this step's conducting pairs */
+void FixMoisture::pair_fluxes()
+{
+  const int nlocal = atom->nlocal;
+  flux_.assign(nlocal, 0.);
+  double *flux = flux_.data();
+  const double *cc = cand_c_.data();
+  const Candidate *cand = cand_.data();
+  const double *theta = fix_theta_->vector_atom;
+  for (size_t r = 0; r < rows_.size(); r++) {
+    const CandidateRow &row = rows_[r];
+    const int i = row.i;
+    const double ti = theta[i];
+    double flux_i = flux[i];
+    for (int p = row.begin; p < row.end; p++) {
+      const double c = cc[p];
+      if (c == 0.) continue;
+      const int j = cand[p].j;
+      const double q = c*(theta[j] - ti);
+      flux_i += q;
+      if (j < nlocal) flux[j] -= q;
+    }
+    flux[i] = flux_i;
+  }
 }
 
 bigint FixMoisture::conducting_pairs()
@@ -551,31 +626,42 @@ double FixMoisture::stable_limit()
 {
   const int phase = bath_phase_exposure_;
   const double *exposed = fix_exposed_->vector_atom;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const double *total = total_c_.data();
+  const double *vol = volume_.data();
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const bool wet = phase == BATH_IMMERSED && h_wet_ > 0.;
+  const bool drying = phase == BATH_DRYING;
   double local = HUGE_VAL;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    double c = total_c_[i];
-    const double area = exposed_area(atom->radius[i], domain->dimension);
-    if (phase == BATH_IMMERSED && exposed[i] == EXPOSED_TO_WATER && h_wet_ > 0.) c += h_wet_*area;
-    if (phase == BATH_DRYING && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*area;
-    local = std::min(local, stable_substep(volume_[i], c));
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double c = total[i];
+    if (wet && exposed[i] == EXPOSED_TO_WATER) c += h_wet_*exposed_area(radius[i], dim);
+    if (drying && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*exposed_area(radius[i], dim);
+    const double limit = stable_substep(vol[i], c);
+    local = limit < local ? limit : local;
   }
   double global = HUGE_VAL;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
   return global;
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   a sub-step: the bath saturates the exposed particles (theta = 1 without
+   a transfer coefficient) and the ghosts get theta (saturate_and_share),
+   the pair fluxes (conduct or pair_fluxes), then the surface fluxes and
+   the update (finish_substep)
+------------------------------------------------------------------------- */
 
-void FixMoisture::substep(double dt_sub, int phase, bool ghosts_current)
+void FixMoisture::saturate_and_share(int phase, bool ghosts_current)
 {
   const int nlocal = atom->nlocal;
   double *theta = fix_theta_->vector_atom;
   const double *exposed = fix_exposed_->vector_atom;
   const int *mask = atom->mask;
-  const int dim = domain->dimension;
   const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
-
   if (saturate)
     for (int i = 0; i < nlocal; i++)
       if ((mask[i] & groupbit) && exposed[i] == EXPOSED_TO_WATER) {
@@ -585,31 +671,38 @@ void FixMoisture::substep(double dt_sub, int phase, bool ghosts_current)
   // ghosts hold the values of the last advance (or of the last build) unless a
   // sub-step of this advance or the bath changed them
   if (saturate || !ghosts_current) fix_theta_->do_forward_comm();
-  theta = fix_theta_->vector_atom;
+}
 
-  flux_.assign(nlocal, 0.);
-  for (int p = 0; p < n_pairs_; p++) {
-    const int i = pair_i_[p], j = pair_j_[p];
-    const double q = pair_c_[p]*(theta[j] - theta[i]);
-    flux_[i] += q;
-    if (j < nlocal) flux_[j] -= q;
-  }
-  if ((phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING) {
-    const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
-    const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
-    const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
-    for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & groupbit) && exposed[i] == want) {
-        const double q = surface_flux(h, exposed_area(atom->radius[i], dim), outside, theta[i]);
-        flux_[i] += q;
-        inflow_ += water_fraction_*dt_sub*q;
-      }
-  }
+void FixMoisture::finish_substep(double dt_sub, int phase, bool last)
+{
+  const int nlocal = atom->nlocal;
+  double *theta = fix_theta_->vector_atom;
+  const double *exposed = fix_exposed_->vector_atom;
+  const int *mask = atom->mask;
+  const double *radius = atom->radius;
+  const double *vol = volume_.data();
+  double *flux = flux_.data();
+  const int dim = domain->dimension;
+  const bool saturate = phase == BATH_IMMERSED && !(h_wet_ > 0.);
+
+  // the surface flux through the exposed particles (transfer coefficient h)
+  const bool surface = (phase == BATH_IMMERSED && !saturate) || phase == BATH_DRYING;
+  const double want = phase == BATH_IMMERSED ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
+  const double h = phase == BATH_IMMERSED ? h_wet_ : h_dry_;
+  const double outside = phase == BATH_IMMERSED ? 1. : theta_air_;
+  double *ph = last ? fix_phase_->vector_atom : NULL;
+  const double *before = theta_before_.data();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    if (surface && exposed[i] == want) {
+      const double q = surface_flux(h, exposed_area(radius[i], dim), outside, theta[i]);
+      flux[i] += q;
+      inflow_ += water_fraction_*dt_sub*q;
+    }
     // a saturated surface particle stays at 1: the bath supplies what it passes on
-    if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux_[i];
-    else theta[i] += dt_sub*flux_[i]/volume_[i];
+    if (saturate && exposed[i] == EXPOSED_TO_WATER) inflow_ -= water_fraction_*dt_sub*flux[i];
+    else theta[i] += dt_sub*flux[i]/vol[i];
+    if (ph) ph[i] = theta[i] > before[i] ? 1. : (theta[i] < before[i] ? 3. : 0.);
   }
 }
 
@@ -689,7 +782,9 @@ void FixMoisture::update_exposure(int phase)
     }
     return reach;
   };
-  std::vector<unsigned char> mine(ncell, 0), occupied(ncell, 0);
+  std::vector<unsigned char> &mine = mine_, &occupied = occupied_;
+  mine.assign(ncell, 0);
+  occupied.resize(ncell);
   int lo[3], hi[3];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -700,36 +795,43 @@ void FixMoisture::update_exposure(int phase)
           const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
           const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
           const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
-          if (cx*cx + cy*cy + cz*cz <= reach*reach) mine[cell_of(ix, iy, iz)] = 1;
+          mine[cell_of(ix, iy, iz)] |= cx*cx + cy*cy + cz*cz <= reach*reach;
         }
   }
   MPI_Allreduce(mine.data(), occupied.data(), static_cast<int>(ncell), MPI_UNSIGNED_CHAR,
                 MPI_MAX, world);
 
-  // flood fill from the border through free cells (the bath: below the level)
+  // flood fill from the border through free cells (the bath: below the level); the
+  // flooded set does not depend on the order cells are visited in: a stack
   const bool immersed = phase == BATH_IMMERSED;
-  auto floodable = [&](int ix, int iy, int iz) {
-    if (occupied[cell_of(ix, iy, iz)]) return false;
-    if (!(immersed && have_level_)) return true;
-    const int iu = up == 1 ? iy : iz;
-    return origin[up] + (iu + 0.5)*s <= level_;
-  };
-  std::vector<unsigned char> flooded(ncell, 0);
-  std::deque<long> queue;
+  std::vector<unsigned char> &flooded = flooded_;
+  flooded.assign(ncell, 0);
+  std::vector<unsigned char> &floodable = free_;  // free, and below the level while immersed
+  floodable.resize(ncell);
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++) {
+      const int iu = up == 1 ? iy : iz;
+      const bool below = !(immersed && have_level_) || origin[up] + (iu + 0.5)*s <= level_;
+      const long row = cell_of(0, iy, iz);
+      for (int ix = 0; ix < nx; ix++) floodable[row + ix] = below && !occupied[row + ix];
+    }
+  std::vector<long> &stack = stack_;
+  stack.clear();
   for (int iz = 0; iz < nz; iz++)
     for (int iy = 0; iy < ny; iy++)
       for (int ix = 0; ix < nx; ix++) {
         const bool border = ix == 0 || iy == 0 || ix == nx-1 || iy == ny-1 ||
                             (dim == 3 && (iz == 0 || iz == nz-1));
-        if (border && floodable(ix, iy, iz)) {
-          flooded[cell_of(ix, iy, iz)] = 1;
-          queue.push_back(cell_of(ix, iy, iz));
+        const long c = cell_of(ix, iy, iz);
+        if (border && floodable[c]) {
+          flooded[c] = 1;
+          stack.push_back(c);
         }
       }
   const int step[3] = { 1, nx, nx*ny };
-  while (!queue.empty()) {
-    const long c = queue.front();
-    queue.pop_front();
+  while (!stack.empty()) {
+    const long c = stack.back();
+    stack.pop_back();
     const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c/nx) % ny);
     const int iz = static_cast<int>(c/(static_cast<long>(nx)*ny));
     const int idx[3] = { ix, iy, iz };
@@ -738,14 +840,26 @@ void FixMoisture::update_exposure(int phase)
         const int nk = idx[k] + sgn;
         if (nk < 0 || nk >= n[k]) continue;
         const long nc = c + sgn*step[k];
-        if (flooded[nc]) continue;
-        int m[3] = { ix, iy, iz };
-        m[k] = nk;
-        if (!floodable(m[0], m[1], m[2])) continue;
+        if (flooded[nc] || !floodable[nc]) continue;
         flooded[nc] = 1;
-        queue.push_back(nc);
+        stack.push_back(nc);
       }
   }
+
+  // cells face-adjacent to a flooded cell
+  std::vector<unsigned char> &wet_side = occupied;  // the occupancy is no longer needed
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++)
+      for (int ix = 0; ix < nx; ix++) {
+        const long c = cell_of(ix, iy, iz);
+        const int idx[3] = { ix, iy, iz };
+        unsigned char hit = 0;
+        for (int k = 0; k < dim; k++) {
+          if (idx[k] > 0) hit |= flooded[c - step[k]];
+          if (idx[k] < n[k] - 1) hit |= flooded[c + step[k]];
+        }
+        wet_side[c] = hit;
+      }
 
   // exposed: a flooded cell face-adjacent to a cell the particle occupies
   const double code = immersed ? EXPOSED_TO_WATER : EXPOSED_TO_AIR;
@@ -756,17 +870,12 @@ void FixMoisture::update_exposure(int phase)
     for (int iz = lo[2]; iz <= hi[2] && !hit; iz++)
       for (int iy = lo[1]; iy <= hi[1] && !hit; iy++)
         for (int ix = lo[0]; ix <= hi[0] && !hit; ix++) {
+          const long c = cell_of(ix, iy, iz);
+          if (!wet_side[c]) continue;
           const double cx = origin[0] + (ix + 0.5)*s - x[i][0];
           const double cy = origin[1] + (iy + 0.5)*s - x[i][1];
           const double cz = dim == 3 ? origin[2] + (iz + 0.5)*s - x[i][2] : 0.;
-          if (cx*cx + cy*cy + cz*cz > reach*reach) continue;
-          const long c = cell_of(ix, iy, iz);
-          const int idx[3] = { ix, iy, iz };
-          for (int k = 0; k < dim && !hit; k++)
-            for (int sgn = -1; sgn <= 1 && !hit; sgn += 2) {
-              const int nk = idx[k] + sgn;
-              if (nk >= 0 && nk < n[k] && flooded[c + sgn*step[k]]) hit = true;
-            }
+          if (cx*cx + cy*cy + cz*cz <= reach*reach) hit = true;
         }
     if (hit) exposed[i] = code;
   }
@@ -796,20 +905,27 @@ void FixMoisture::apply_swelling(bool only_changed)
   const double cdf = neighbor->contactDistanceFactor;
   const double half_skin = 0.5*neighbor->skin;
   const bool check = nlocal <= nmax_build_;
+  const double *law_theta = swelling_law_.theta.data();
+  const double *law_strain = swelling_law_.strain.data();
+  const size_t law_rows = swelling_law_.theta.size();
+  const bool keep_density = keep_density_;
+  double **const x_build = x_build_;
+  const double *const r_build = r_build_;
   int exceeded = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || dini[i] <= 0. || (only_changed && phase[i] == 0.)) continue;
-    const double r = 0.5*dini[i]*swelling_law_.relative_diameter(theta[i]);
+    const double r = 0.5*dini[i]*SwellingLaw::relative_diameter_of(law_theta, law_strain,
+                                                                  law_rows, theta[i]);
     if (r == radius[i]) continue;
     const double vol = particle_volume(r, dim);
     radius[i] = r;
-    if (keep_density_) rmass[i] = density[i]*vol;
+    if (keep_density) rmass[i] = density[i]*vol;
     else if (density) density[i] = rmass[i]/vol;
     if (check) {
-      const double room = half_skin - cdf*std::max(0., r - r_build_[i]);
-      const double dx = x[i][0] - x_build_[i][0];
-      const double dy = x[i][1] - x_build_[i][1];
-      const double dz = x[i][2] - x_build_[i][2];
+      const double room = half_skin - cdf*std::max(0., r - r_build[i]);
+      const double dx = x[i][0] - x_build[i][0];
+      const double dy = x[i][1] - x_build[i][1];
+      const double dz = x[i][2] - x_build[i][2];
       if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
     }
   }
