@@ -21,6 +21,24 @@ from slaking_tools.readers import read_dump_tables  # noqa: E402
 # ------------------------------------------------- unbonded contacts == stock history
 
 
+LATTICE_HEADER = """units si
+atom_style sphere
+atom_modify map array
+boundary p p f
+newton off
+communicate single vel yes
+"""
+
+
+def lattice_block(n, a):
+    """An n x n x n simple-cubic lattice of spacing a filling a box periodic in x and y."""
+    return f"""region box block 0 {n * a!r} 0 {n * a!r} 0 {3 * n * D} units box
+create_box 1 box
+lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {a!r} basis 0.5 0.5 {(0.5 * D - 5e-8) / a!r}
+create_atoms 1 region box
+"""
+
+
 def sliding_script(tangential="history", cohesion="off", rolling="off", steps=2000):
     """64 spheres in a 4 x 4 x 4 simple-cubic lattice that fills a periodic box in x and y
     with an overlap of 5e-8 m (5 N), on a primitive floor with the same contact law as the
@@ -30,17 +48,7 @@ def sliding_script(tangential="history", cohesion="off", rolling="off", steps=20
     n, a = 4, D - 5e-8
     model = (f"model hooke/stiffness tangential {tangential} cohesion {cohesion} "
              f"rolling_friction {rolling}")
-    return f"""units si
-atom_style sphere
-atom_modify map array
-boundary p p f
-newton off
-communicate single vel yes
-region box block 0 {n * a!r} 0 {n * a!r} 0 {3 * n * D} units box
-create_box 1 box
-lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {a!r} basis 0.5 0.5 {(0.5 * D - 5e-8) / a!r}
-create_atoms 1 region box
-variable top equal {n * a - 5e-8}
+    return f"""{LATTICE_HEADER}{lattice_block(n, a)}variable top equal {n * a - 5e-8}
 region high block INF INF INF INF $(v_top) INF units box
 delete_atoms region high
 set atom * diameter {D} density {sc.RHO}
@@ -281,19 +289,8 @@ def neighbour_script(law, cdf=None, form=False, restart_in=None, restart_out=Non
     if restart_in:
         start = f"read_restart {restart_in}\n"
     else:
-        start = f"""region box block 0 {n * a!r} 0 {n * a!r} 0 {3 * n * D} units box
-create_box 1 box
-lattice custom 1.0 a1 {a!r} 0 0 a2 0 {a!r} 0 a3 0 0 {a!r} basis 0.5 0.5 {(0.5 * D - 5e-8) / a!r}
-create_atoms 1 region box
-set atom * diameter {D} density {sc.RHO}
-"""
-    return f"""units si
-atom_style sphere
-atom_modify map array
-boundary p p f
-newton off
-communicate single vel yes
-{start}neighbor 4e-4 bin
+        start = lattice_block(n, a) + f"set atom * diameter {D} density {sc.RHO}\n"
+    return f"""{LATTICE_HEADER}{start}neighbor 4e-4 bin
 neigh_modify {neigh}
 {sc.properties()}{law}fix integr all nve/sphere
 {"form_bonds" if form else ""}
