@@ -205,8 +205,9 @@ namespace ContactModels {
       radii_can_change = false;
       for (int f = 0; f < modify->nfix; f++)
         if (modify->fix[f]->rad_mass_vary_flag) radii_can_change = true;
-      // enforce2d keeps z of x and v, and x and y of omega, at zero
-      planar = domain->dimension == 2 && modify->find_fix_style("enforce2d", 0);
+      // enforce2d on all atoms keeps z of x and v, and x and y of omega, at zero
+      const Fix *flat = modify->find_fix_style("enforce2d", 0);
+      planar = domain->dimension == 2 && flat && flat->igroup == 0;
 
       // With no bond in the system and none to form, nothing acts at a gap:
       // register nothing, and the neighbour lists stay stock's.
