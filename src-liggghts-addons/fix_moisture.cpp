@@ -33,6 +33,7 @@
 #include "neighbor.h"
 #include "pair_gran.h"
 #include "update.h"
+#include "text_file_on_all_ranks.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -191,27 +192,14 @@ void FixMoisture::parse_args(int narg, char **arg)
   if (swell_table) read_swelling_table(swell_table);
 }
 
-/* rank 0 reads the file; every rank parses the same text and reaches the same verdict */
+/* every rank parses the same text (text_file_on_all_ranks.h) and reaches the same verdict */
 void FixMoisture::read_swelling_table(const char *filename)
 {
   std::string text;
-  int length = -1;
-  if (comm->me == 0) {
-    FILE *fp = fopen(filename, "r");
-    if (fp) {
-      char buf[4096];
-      size_t n;
-      while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, n);
-      fclose(fp);
-      length = static_cast<int>(text.size());
-    }
-  }
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  if (length < 0)
-    error->all(FLERR, (std::string("Fix moisture: swell_table = ") + filename +
-                       ": cannot open the file").c_str());
-  text.resize(length);
-  if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
+  const SlakingFiles::FileStatus status = SlakingFiles::read_on_all_ranks(filename, world, text);
+  if (status != SlakingFiles::FILE_READ)
+    error->all(FLERR, (std::string("Fix moisture: swell_table = ") + filename + ": " +
+                       SlakingFiles::file_status_message(status, "the file")).c_str());
   const std::string msg = parse_swelling_table(text, swelling_law_);
   if (!msg.empty())
     error->all(FLERR, (std::string("Fix moisture: swell_table = ") + filename + ": " + msg).c_str());

@@ -19,7 +19,6 @@
 #include <limits>
 #include <set>
 #include <string>
-#include <sys/stat.h>
 
 #include "atom.h"
 #include "comm.h"
@@ -31,6 +30,7 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
+#include "text_file_on_all_ranks.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -259,30 +259,11 @@ void FixSwellShrink::read_table(const char *filename, std::vector<double> &time,
                                 std::vector<double> &strain, std::vector<int> &lines,
                                 std::vector<std::string> &texts)
 {
-  enum { CANNOT_OPEN = -1, IS_DIRECTORY = -2, READ_FAILED = -3 };
   std::string text;
-  int length = CANNOT_OPEN;
-  if (comm->me == 0) {
-    struct stat st;
-    FILE *fp = fopen(filename, "r");
-    if (fp && fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) length = IS_DIRECTORY;
-    else if (fp) {
-      char buf[4096];
-      size_t n;
-      while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, n);
-      length = ferror(fp) ? READ_FAILED : static_cast<int>(text.size());
-    }
-    if (fp) fclose(fp);
-  }
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  if (length < 0) {
-    const std::string name = std::string("table file '") + filename + "'";
-    const std::string msg = length == IS_DIRECTORY ? name + " is a directory, not a file" :
-                            length == READ_FAILED ? "cannot read " + name : "cannot open " + name;
-    error->all(FLERR, ("Fix swell/shrink: " + msg).c_str());
-  }
-  text.resize(length);
-  if (length > 0) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
+  const SlakingFiles::FileStatus status = SlakingFiles::read_on_all_ranks(filename, world, text);
+  if (status != SlakingFiles::FILE_READ)
+    error->all(FLERR, ("Fix swell/shrink: " + SlakingFiles::file_status_message(
+                           status, std::string("table file '") + filename + "'")).c_str());
   const std::string msg = SwellShrink::parse_strain_table(text, time, strain, &lines, &texts);
   if (!msg.empty())
     error->all(FLERR, (std::string("Fix swell/shrink: table ") + filename + ": " + msg).c_str());

@@ -1,4 +1,5 @@
 """Shared fixtures: the binaries and a runner bound to a fresh temp folder."""
+import subprocess
 import sys
 from pathlib import Path
 
@@ -36,3 +37,14 @@ def run_liggghts(tmp_path, liggghts_bin):
         kw.setdefault("binary", liggghts_bin)
         return harness.run(script, tmp_path / subdir, nprocs=nprocs, **kw)
     return _run
+
+
+@pytest.fixture(scope="session")
+def specimen_10mm(tmp_path_factory, liggghts_bin):
+    """The specimen of input-scripts/specimen at 10 x 10 mm (2D, seed 1), made once; tests
+    copy it, never change it."""
+    spec = tmp_path_factory.mktemp("spec")
+    subprocess.run([sys.executable, str(harness.REPO / "input-scripts" / "specimen" / "prepare_specimen.py"),
+                    "rect2d", "--width", "0.01", "--height", "0.01", "--workdir", str(spec),
+                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True)
+    return spec / "specimen.data"

@@ -4,7 +4,6 @@ Eqs. (1)-(2) is exact at every row, the phase codes follow the cycles, no disk i
 and postprocess/slaking2d.py turns the run into its pictures and results.json."""
 import json
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -19,21 +18,12 @@ S = 4000.0
 DT = 5.0e-7
 
 
-@pytest.fixture(scope="module")
-def specimen(tmp_path_factory, liggghts_bin):
-    spec = tmp_path_factory.mktemp("spec")
-    subprocess.run([sys.executable, str(REPO / "input-scripts" / "specimen" / "prepare_specimen.py"),
-                    "rect2d", "--width", "0.01", "--height", "0.01", "--workdir", str(spec),
-                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True)
-    return spec / "specimen.data"
-
-
-def run_scene(tmp_path, liggghts_bin, specimen, **variables):
+def run_scene(tmp_path, liggghts_bin, specimen_10mm, **variables):
     from slaking_tools import harness
     work = tmp_path / "slaking2d"
     work.mkdir()
     shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")
-    shutil.copy(specimen, work / "specimen.data")
+    shutil.copy(specimen_10mm, work / "specimen.data")
     variables = {"speedup": S, "output_every": 100, "thermo_every": 500, **variables}
     script = (REPO / "input-scripts" / "slaking2d" / "in.slaking2d").read_text()
     return work, harness.run(script, work, binary=liggghts_bin, variables=variables)
@@ -53,8 +43,8 @@ def expected_ratio(paper_time, alpha_sw=-0.1, alpha_sh=0.1, t_sw=2.0, t_sh=2.0, 
     return np.array(out)
 
 
-def test_schedule_is_the_papers_and_applied_exactly(tmp_path, liggghts_bin, specimen):
-    work, run = run_scene(tmp_path, liggghts_bin, specimen)
+def test_schedule_is_the_papers_and_applied_exactly(tmp_path, liggghts_bin, specimen_10mm):
+    work, run = run_scene(tmp_path, liggghts_bin, specimen_10mm)
     counts = slaking2d.read_counts(work)
     paper_time = counts["time"] * S
     assert counts["d_ratio"] == pytest.approx(expected_ratio(paper_time), abs=1e-9)
@@ -70,9 +60,9 @@ def test_schedule_is_the_papers_and_applied_exactly(tmp_path, liggghts_bin, spec
     assert atoms[0] == atoms[-1]
 
 
-def test_unequal_coefficients_drift_per_cycle(tmp_path, liggghts_bin, specimen):
+def test_unequal_coefficients_drift_per_cycle(tmp_path, liggghts_bin, specimen_10mm):
     # alpha_sh = 0.05 recovers half the swelling: cycle 2 starts at 1.05, ends at 1.10
-    work, _ = run_scene(tmp_path, liggghts_bin, specimen, alpha_sh=0.05)
+    work, _ = run_scene(tmp_path, liggghts_bin, specimen_10mm, alpha_sh=0.05)
     counts = slaking2d.read_counts(work)
     paper_time = counts["time"] * S
     assert counts["d_ratio"] == pytest.approx(expected_ratio(paper_time, alpha_sh=0.05), abs=1e-9)
@@ -80,8 +70,8 @@ def test_unequal_coefficients_drift_per_cycle(tmp_path, liggghts_bin, specimen):
     assert counts["d_measured"][-1] == pytest.approx(1.10, rel=1e-9)
 
 
-def test_postprocess_writes_figures_and_results(tmp_path, liggghts_bin, specimen):
-    work, _ = run_scene(tmp_path, liggghts_bin, specimen)
+def test_postprocess_writes_figures_and_results(tmp_path, liggghts_bin, specimen_10mm):
+    work, _ = run_scene(tmp_path, liggghts_bin, specimen_10mm)
     slaking2d.main([str(work), "--speedup", str(S)])
     result = json.loads((work / "results.json").read_text())
     assert [f"snapshot_t{t:.2f}.png" for t in (0, 2, 4, 6, 8)] == result["images"][:5]

@@ -17,21 +17,12 @@ import slaking2d  # noqa: E402
 S = 4000.0
 
 
-@pytest.fixture(scope="module")
-def specimen(tmp_path_factory, liggghts_bin):
-    spec = tmp_path_factory.mktemp("spec")
-    subprocess.run([sys.executable, str(REPO / "input-scripts" / "specimen" / "prepare_specimen.py"),
-                    "rect2d", "--width", "0.01", "--height", "0.01", "--workdir", str(spec),
-                    "--liggghts", str(liggghts_bin)], check=True, capture_output=True)
-    return spec / "specimen.data"
-
-
-def test_water_from_the_surface_drives_swelling_and_softening(tmp_path, liggghts_bin, specimen):
+def test_water_from_the_surface_drives_swelling_and_softening(tmp_path, liggghts_bin, specimen_10mm):
     from slaking_tools import harness
     work = tmp_path / "slaking2d"
     work.mkdir()
     shutil.copytree(REPO / "input-scripts" / "common", tmp_path / "common")
-    shutil.copy(specimen, work / "specimen.data")
+    shutil.copy(specimen_10mm, work / "specimen.data")
     variables = {"speedup": S, "output_every": 100, "thermo_every": 500, "t_mu": 100,
                  "t_mu_wet": 10, "contact_file": "../common/contact_bond.in",
                  "swell_file": "../common/swell_moisture.in"}
