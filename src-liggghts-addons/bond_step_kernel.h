@@ -61,13 +61,21 @@ struct BondStepResult {
 
 // Incremental shear spring: add this step's tangential displacement, then
 // rotate the spring into the current tangent plane (as tangential history).
+// On scalars: the pair loop inlines this, and arrays spilled to the stack
+// cost more (store-forwarding stalls) than the arithmetic.
 template<int DIM = 3>
-inline void advance_shear_spring(double *shear, const double *vt, const double *en, double dt)
+inline void advance_shear_spring(double &sx, double &sy, double &sz, const double *vt,
+                                 const double *en, double dt)
 {
-  for (int c = 0; c < DIM; c++) shear[c] += vt[c]*dt;
-  double normal_part = shear[0]*en[0] + shear[1]*en[1];
-  if (DIM == 3) normal_part += shear[2]*en[2];
-  for (int c = 0; c < DIM; c++) shear[c] -= normal_part*en[c];
+  const double ex = en[0], ey = en[1], ez = DIM == 3 ? en[2] : 0.;
+  sx += vt[0]*dt;
+  sy += vt[1]*dt;
+  if (DIM == 3) sz += vt[2]*dt;
+  double normal_part = sx*ex + sy*ey;
+  if (DIM == 3) normal_part += sz*ez;
+  sx -= normal_part*ex;
+  sy -= normal_part*ey;
+  if (DIM == 3) sz -= normal_part*ez;
 }
 
 // One step of an intact bond. A break drops every force to zero, except a
@@ -77,13 +85,13 @@ template<int DIM = 3>
 inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const BondKinematics &k)
 {
   BondStepResult r;
-  for (int c = 0; c < 3; c++) r.shear[c] = m.shear[c];
-  if (k.dt > 0.) advance_shear_spring<DIM>(r.shear, k.vt, k.en, k.dt);
+  double sx = m.shear[0], sy = m.shear[1], sz = m.shear[2];
+  if (k.dt > 0.) advance_shear_spring<DIM>(sx, sy, sz, k.vt, k.en, k.dt);
 
   r.fn_elastic = p.kn*(k.overlap - m.ref_overlap);
   r.fn_damping = -k.gamma_n*k.vn;
-  double spring_sq = r.shear[0]*r.shear[0] + r.shear[1]*r.shear[1];
-  if (DIM == 3) spring_sq += r.shear[2]*r.shear[2];
+  double spring_sq = sx*sx + sy*sy;
+  if (DIM == 3) spring_sq += sz*sz;
   // Most bonds are well inside the envelope: decide that on squares, with
   // no square root in the way; only a bond at its limit needs |Ft| itself.
   const double limit = shear_limit(p.envelope, r.fn_elastic);
@@ -96,20 +104,27 @@ inline BondStepResult bond_step(const BondParams &p, const BondMemory &m, const 
     v = evaluate_bond(p.envelope, r.fn_elastic, p.kt*std::sqrt(spring_sq), k.overlap < 0.);
   }
   r.state = v.state;
-  if (v.shear_scale != 1.)
-    for (int c = 0; c < DIM; c++) r.shear[c] *= v.shear_scale;
+  if (v.shear_scale != 1.) {
+    sx *= v.shear_scale;
+    sy *= v.shear_scale;
+    if (DIM == 3) sz *= v.shear_scale;
+  }
 
-  r.ft[0] = r.ft[1] = r.ft[2] = 0.;
   if (v.state != BOND_INTACT) {
+    r.ft[0] = r.ft[1] = r.ft[2] = 0.;
     r.fn_damping = 0.;
     if (v.normal_scale == 0.) {
       r.fn_elastic = 0.;
-      r.shear[0] = r.shear[1] = r.shear[2] = 0.;
+      sx = sy = sz = 0.;
     }
+    r.shear[0] = sx; r.shear[1] = sy; r.shear[2] = sz;
     return r;
   }
   const double minus_kt = -p.kt;
-  for (int c = 0; c < DIM; c++) r.ft[c] = minus_kt*r.shear[c] - k.gamma_t*k.vt[c];
+  r.ft[0] = minus_kt*sx - k.gamma_t*k.vt[0];
+  r.ft[1] = minus_kt*sy - k.gamma_t*k.vt[1];
+  r.ft[2] = DIM == 3 ? minus_kt*sz - k.gamma_t*k.vt[2] : 0.;
+  r.shear[0] = sx; r.shear[1] = sy; r.shear[2] = sz;
   return r;
 }
 

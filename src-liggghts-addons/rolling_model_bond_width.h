@@ -179,6 +179,7 @@ namespace ContactModels {
         }
     }
 
+    inline __attribute__((always_inline))
     void step(SurfacesCloseData & d, const double *en, double fn_eff,
               ForceData & i_forces, ForceData & j_forces)
     {
@@ -208,9 +209,8 @@ namespace ContactModels {
         if (wj) j_forces.delta_torque[2] += s.total;
         return;
       }
-      double rate[3] = { wi[0], wi[1], wi[2] };
-      if (wj)
-        for (int k = 0; k < 3; k++) rate[k] -= wj[k];
+      const double rate[3] = { wj ? wi[0] - wj[0] : wi[0], wj ? wi[1] - wj[1] : wi[1],
+                               wj ? wi[2] - wj[2] : wi[2] };
       const SlakingRolling::RollingStep s = SlakingRolling::rolling_step(
           moment, en, rate, dt, k_roll, limit, t.damping);
       if (update_history)

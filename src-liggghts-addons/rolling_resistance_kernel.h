@@ -69,33 +69,38 @@ inline RollingStep rolling_step(const double moment_old[3], const double normal[
                                 const double rolling_rate[3], double dt, double k_roll,
                                 double limit, double damping)
 {
-  RollingStep s;
-  const double mn = moment_old[0]*normal[0] + moment_old[1]*normal[1] + moment_old[2]*normal[2];
-  const double wn = rolling_rate[0]*normal[0] + rolling_rate[1]*normal[1] + rolling_rate[2]*normal[2];
-  double rate_t[3];
-  for (int k = 0; k < 3; k++) {
-    rate_t[k] = rolling_rate[k] - wn*normal[k];
-    s.moment[k] = moment_old[k] - mn*normal[k] + k_roll*dt*rate_t[k];
-  }
+  // scalars, not arrays: the pair loop inlines this, and arrays spilled to
+  // the stack cost more (store-forwarding stalls) than the arithmetic
+  const double nx = normal[0], ny = normal[1], nz = normal[2];
+  const double mx0 = moment_old[0], my0 = moment_old[1], mz0 = moment_old[2];
+  const double wx = rolling_rate[0], wy = rolling_rate[1], wz = rolling_rate[2];
+  const double mn = mx0*nx + my0*ny + mz0*nz;
+  const double wn = wx*nx + wy*ny + wz*nz;
+  const double rtx = wx - wn*nx, rty = wy - wn*ny, rtz = wz - wn*nz;
+  const double kdt = k_roll*dt;
+  double mx = mx0 - mn*nx + kdt*rtx;
+  double my = my0 - mn*ny + kdt*rty;
+  double mz = mz0 - mn*nz + kdt*rtz;
   // the cap decided on squares: only a capped moment needs its magnitude
-  const double mag_sq = s.moment[0]*s.moment[0] + s.moment[1]*s.moment[1] +
-                        s.moment[2]*s.moment[2];
+  const double mag_sq = mx*mx + my*my + mz*mz;
+  RollingStep s;
   s.capped = mag_sq > limit*limit;
   if (s.capped) {
     const double scale = limit/std::sqrt(mag_sq);
-    for (int k = 0; k < 3; k++) s.moment[k] *= scale;
+    mx *= scale; my *= scale; mz *= scale;
   }
-  for (int k = 0; k < 3; k++)
-    s.total[k] = s.capped ? s.moment[k] : s.moment[k] + damping*rate_t[k];
+  s.moment[0] = mx; s.moment[1] = my; s.moment[2] = mz;
+  double tx = mx, ty = my, tz = mz;
   if (!s.capped && damping > 0.) {
+    tx += damping*rtx; ty += damping*rty; tz += damping*rtz;
     // damping may not push the total past the cap either
-    const double tmag_sq = s.total[0]*s.total[0] + s.total[1]*s.total[1] +
-                           s.total[2]*s.total[2];
+    const double tmag_sq = tx*tx + ty*ty + tz*tz;
     if (tmag_sq > limit*limit) {
       const double scale = limit/std::sqrt(tmag_sq);
-      for (int k = 0; k < 3; k++) s.total[k] *= scale;
+      tx *= scale; ty *= scale; tz *= scale;
     }
   }
+  s.total[0] = tx; s.total[1] = ty; s.total[2] = tz;
   return s;
 }
 
