@@ -668,16 +668,20 @@ namespace ContactModels {
         return;
       }
       // all values first, then the stores: the compiler cannot know that the
-      // force data do not overlap the inputs (saves its run-time overlap checks)
-      const double en[3] = { normal[0], normal[1], normal[2] };
-      const double tor[3] = { en[1]*ft[2] - en[2]*ft[1], en[2]*ft[0] - en[0]*ft[2], en[0]*ft[1] - en[1]*ft[0] };
-      const double f[3] = { fn*en[0] + ft[0], fn*en[1] + ft[1], fn*en[2] + ft[2] };
-      for (int c = 0; c < 3; c++) {
-        i_forces.delta_F[c] += f[c];
-        j_forces.delta_F[c] -= f[c];
-        i_forces.delta_torque[c] -= cri*tor[c];
-        j_forces.delta_torque[c] -= crj*tor[c];
-      }
+      // force data do not overlap the inputs (saves its run-time overlap
+      // checks); scalars, so that nothing is spilled to the stack
+      const double ex = normal[0], ey = normal[1], ez = normal[2];
+      const double ftx = ft[0], fty = ft[1], ftz = ft[2];
+      const double tor_x = ey*ftz - ez*fty, tor_y = ez*ftx - ex*ftz, tor_z = ex*fty - ey*ftx;
+      const double fx = fn*ex + ftx, fy = fn*ey + fty, fz = fn*ez + ftz;
+      i_forces.delta_F[0] += fx; i_forces.delta_F[1] += fy; i_forces.delta_F[2] += fz;
+      j_forces.delta_F[0] -= fx; j_forces.delta_F[1] -= fy; j_forces.delta_F[2] -= fz;
+      i_forces.delta_torque[0] -= cri*tor_x;
+      i_forces.delta_torque[1] -= cri*tor_y;
+      i_forces.delta_torque[2] -= cri*tor_z;
+      j_forces.delta_torque[0] -= crj*tor_x;
+      j_forces.delta_torque[1] -= crj*tor_y;
+      j_forces.delta_torque[2] -= crj*tor_z;
     }
   };
 
