@@ -35,6 +35,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
@@ -129,29 +131,33 @@ def ratio_noise(res) -> float:
     return (rel_noise(res, "ucs") ** 2 + rel_noise(res, "sigma_t") ** 2) ** 0.5
 
 
-def uncertainty(points, r, t_mu, res, per_t_mu=None) -> dict:
+def uncertainty(points, r, t_mu, res, per_t_mu=None, line=None) -> dict:
     """Standard errors of the parameters from the seed scatter of the final evaluation:
     kn as E's (proportional); r = c_mu/t_mu from the noise of q = UCS/sigma_t over the
     local slope dq/dr of the pass's evaluations (r, q) nearest to r on either side:
     dr = q noise / (dq/dr); t_mu = sigma_t / s(r), s = sigma_t per unit t_mu at r
     (per_t_mu: {r: s}), so t_mu takes sigma_t's noise and, through s(r), r's:
     (dt_mu/t_mu)^2 = noise(sigma_t)^2 + (dln s/dr dr)^2; c_mu = r t_mu adds both.
+    line: {"dq_dr", "dlns_dr"} of the refinement's least-squares line, used instead.
     Relative values; None where unknown."""
-    pts = sorted(points)
-    below = [pt for pt in pts if pt[0] < r]
-    above = [pt for pt in pts if pt[0] > r]
-    if below and above:
-        a, b = below[-1], above[0]
-    elif len(pts) >= 2:
-        a, b = sorted(pts, key=lambda pt: abs(pt[0] - r))[:2]
+    if line:
+        slope, dlns_dr = line["dq_dr"], line["dlns_dr"]
     else:
-        a = b = None
-    slope = (b[1] - a[1]) / (b[0] - a[0]) if a and b and b[0] != a[0] else None
+        pts = sorted(points)
+        below = [pt for pt in pts if pt[0] < r]
+        above = [pt for pt in pts if pt[0] > r]
+        if below and above:
+            a, b = below[-1], above[0]
+        elif len(pts) >= 2:
+            a, b = sorted(pts, key=lambda pt: abs(pt[0] - r))[:2]
+        else:
+            a = b = None
+        slope = (b[1] - a[1]) / (b[0] - a[0]) if a and b and b[0] != a[0] else None
+        dlns_dr = 0.0
+        if per_t_mu and a and b and a[0] in per_t_mu and b[0] in per_t_mu and b[0] != a[0]:
+            dlns_dr = math.log(per_t_mu[b[0]] / per_t_mu[a[0]]) / (b[0] - a[0])
     q = res["ucs"] / res["sigma_t"]
     dr = q * ratio_noise(res) / slope if slope and slope > 0 else None
-    dlns_dr = 0.0
-    if per_t_mu and a and b and a[0] in per_t_mu and b[0] in per_t_mu and b[0] != a[0]:
-        dlns_dr = math.log(per_t_mu[b[0]] / per_t_mu[a[0]]) / (b[0] - a[0])
     t_rel = rel_noise(res, "sigma_t")
     if dr is not None:
         t_rel = math.hypot(t_rel, dlns_dr * dr)
@@ -166,9 +172,52 @@ def uncertainty(points, r, t_mu, res, per_t_mu=None) -> dict:
             "c_mu_sd": c_sd}
 
 
+def line_root(points, q_target):
+    """r where the least-squares line through points [(r, q), ...] reaches q_target, and
+    its slope dq/dr; None when the line does not rise. Fitting several evaluations
+    averages the jitter of q (each crack a step) that a single bracketing pair carries."""
+    r, q = (np.array(v, dtype=float) for v in zip(*points))
+    slope, intercept = np.polyfit(r, q, 1)
+    if not slope > 0:
+        return None
+    return float((q_target - intercept) / slope), float(slope)
+
+
+def identifiability(targets, res_alt, alt, found, tols):
+    """Is c_mu fixed by the targets? Not when another set, alt = {"t_mu", "c_mu"} with
+    sigma_t met at another c_mu (c_mu = 0 when the set found has c_mu > 0, else a probe's
+    c_mu/t_mu), passes the same acceptance test (res_alt within tols) as the set found
+    (found = {"t_mu", "c_mu"}). Returns {"identifiable", "message", "alternative",
+    "residuals_alt", "separation"}; the message says what to change."""
+    residuals = {"ucs": res_alt["ucs"] / targets.ucs - 1,
+                 "sigma_t": res_alt["sigma_t"] / targets.sigma_t - 1,
+                 "E": res_alt["E"] / targets.E - 1}
+    q_target = targets.ucs / targets.sigma_t
+    q_alt = res_alt["ucs"] / res_alt["sigma_t"]
+    out = {"identifiable": True, "message": "", "alternative": alt,
+           "residuals_alt": residuals, "q_alt": q_alt,
+           # the alternative's miss of the ratio in units of the tolerance: > 1 told apart
+           "separation": abs(q_alt / q_target - 1) / max(tols["ucs"], 1e-12)}
+    if all(abs(v) <= tols[k] for k, v in residuals.items()):
+        out["identifiable"] = False
+        out["message"] = (
+            f"c_mu is not identifiable from these targets: c_mu = {alt['c_mu']:.4g} N with "
+            f"t_mu = {alt['t_mu']:.4g} N meets them as well as the set found (c_mu = "
+            f"{found['c_mu']:.4g} N, t_mu = {found['t_mu']:.4g} N): " +
+            ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
+            f" within the tolerances (UCS/sigma_t {q_alt:.3g} against {q_target:.3g}). "
+            "What to change: c_mu is fixed only where UCS/sigma_t responds to c_mu at a "
+            "fixed sigma_t by more than the tolerance (on the small 2D specimens: c_mu/t_mu "
+            "about 0.5-1, not 0-0.25); otherwise fix c_mu from another test and calibrate kn "
+            "and t_mu alone, or narrow --tol and the scatter (more --seeds, --size reduced) "
+            "until the two sets are told apart. The params.in written meets the targets but "
+            "is not the only set that does.")
+    return out
+
+
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
               max_iter=6, max_passes=3, stream=sys.stdout, record=None, noise_k=2.0,
-              r_probe=0.25):
+              r_probe=0.25, refine=0.15, check_identifiable=True):
     """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
     tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
     Each pass finds c_mu/t_mu at the current t_mu, scales t_mu to sigma_t and checks; the
@@ -179,9 +228,18 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
     search for c_mu/t_mu stops once UCS/sigma_t is within max(tol, noise_k x its standard
     error) of the target: closer than the scatter is chasing noise. The result's
     "uncertainty" gives the parameters' standard errors from that scatter (uncertainty()).
-    Returns {"params", "results", "residuals", "uncertainty", "record"}."""
+    refine > 0: once a check passes, two more runs at c_mu/t_mu x (1 -+ refine) and a
+    least-squares line through them and the check (line_root) give the ratio, averaging
+    the jitter of the reduced tests; its check replaces the search's when it passes too.
+    check_identifiable: one run at c_mu = 0 with the t_mu that meets sigma_t there tells
+    whether the targets fix c_mu at all (identifiability(); a loud warning if not).
+    Returns {"params", "results", "residuals", "tolerances", "uncertainty",
+    "identifiability", "record"}."""
     targets.check()
-    progress = Progress(budget=max_passes * (3 + max_iter), stream=stream,
+    if not 0 <= refine < 0.5:
+        raise CalibrationError(f"refine = {refine}: give 0 (off) or a fraction below 0.5 of "
+                               "c_mu/t_mu for the runs beside the check (0.15 default)")
+    progress = Progress(budget=max_passes * (3 + max_iter) + 4, stream=stream,
                         record=[] if record is None else record)
     tests = ("compression", "tension")
 
@@ -196,6 +254,13 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
         return {"ucs": res["ucs"] / targets.ucs - 1, "sigma_t": res["sigma_t"] /
                 targets.sigma_t - 1, "E": res["E"] / targets.E - 1}
 
+    def judged(res):
+        """residuals, their tolerances (tol or noise_k standard errors of the seed mean),
+        and whether every target is met"""
+        residuals = residuals_of(res)
+        tols = {k: max(tol, noise_k * rel_noise(res, k)) for k in residuals}
+        return residuals, tols, all(abs(v) <= tols[k] for k, v in residuals.items())
+
     q_target = targets.ucs / targets.sigma_t
     kn, t_mu, first = kn0, t_mu0, None
     for n_pass in range(1, max_passes + 1):
@@ -204,6 +269,7 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
             if n_pass == 1:
                 kn *= targets.E / first["E"]
         per_t_mu = {0.0: first["sigma_t"] / t_mu}
+        s_zero = per_t_mu[0.0]
 
         q_lo = first["ucs"] / first["sigma_t"]
         points = [(0.0, q_lo)]
@@ -219,39 +285,79 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
         tol_q = max(tol, noise_k * ratio_noise(first))
         if abs(q_lo / q_target - 1) <= tol_q:
             r = 0.0
-            if ratio_noise(first) > 0 and len(points) == 1:
-                # c_mu = 0 meets the ratio within the scatter: one probe at r_probe gives
-                # the slope dq/dr, so the result says how large a c_mu the scatter hides
+            if (ratio_noise(first) > 0 or check_identifiable) and len(points) == 1:
+                # c_mu = 0 meets the ratio: one probe at r_probe gives the slope dq/dr (the
+                # c_mu the scatter hides) and sigma_t there (the identifiability check)
                 q_of_r(r_probe)
         else:
             r = bisect_ratio(q_of_r, q_target, 0.0, r_max, tol_q, max_iter, q_lo=q_lo)[0]
         t_mu = targets.sigma_t / per_t_mu[r]
         res = run(f"pass {n_pass}: check", kn, t_mu, r * t_mu)
-        residuals = residuals_of(res)
-        # each target met within the tolerance or noise_k standard errors of its mean
-        tols = {k: max(tol, noise_k * rel_noise(res, k)) for k in residuals}
-        if all(abs(v) <= tols[k] for k, v in residuals.items()):
-            params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
-            return {"params": params, "results": res, "residuals": residuals,
-                    "tolerances": tols, "uncertainty": uncertainty(points, r, t_mu, res, per_t_mu),
-                    "record": progress.record}
+        residuals, tols, met = judged(res)
+        if met:
+            break
         kn *= targets.E / res["E"]
         t_mu *= targets.sigma_t / res["sigma_t"]
         first = None
-    raise CalibrationError(
-        f"after {max_passes} passes the residuals are " +
-        ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
-        f" (tolerance {tol:.0%}): the reduced tests scatter more than that; raise --tol, "
-        "use a larger --size, or take the record's closest run")
+    else:
+        raise CalibrationError(
+            f"after {max_passes} passes the residuals are " +
+            ", ".join(f"{k} {v:+.1%}" for k, v in residuals.items()) +
+            f" (tolerance {tol:.0%}): the reduced tests scatter more than that; raise --tol, "
+            "use a larger --size, or take the record's closest run")
+
+    line = None
+    if refine and r > 0:
+        # (5) a line through the check and two runs beside it, all at this kn and t_mu
+        local = [(r, res)] + [(f * r, run(f"refine: c_mu/t_mu = {f * r:.3g}", kn, t_mu,
+                                           f * r * t_mu)) for f in (1 - refine, 1 + refine)]
+        fit = line_root([(x, m["ucs"] / m["sigma_t"]) for x, m in local], q_target)
+        # a root far beyond the runs says the jitter outweighs their rise: no line
+        if fit is not None and abs(fit[0] / r - 1) <= 2 * refine:
+            r_fit = fit[0]
+            s_slope, s_zero_line = np.polyfit([x for x, _ in local],
+                                              [m["sigma_t"] / t_mu for _, m in local], 1)
+            t_fit = targets.sigma_t / (s_zero_line + s_slope * r_fit)
+            res_fit = run("refine: check", kn, t_fit, r_fit * t_fit)
+            fit_residuals, fit_tols, fit_met = judged(res_fit)
+            if fit_met:
+                line = {"dq_dr": fit[1], "dlns_dr": s_slope / (s_zero_line + s_slope * r_fit)}
+                r, t_mu, res, residuals, tols = r_fit, t_fit, res_fit, fit_residuals, fit_tols
+            else:
+                print("calibrate: the refined ratio's check missed a target (" +
+                      ", ".join(f"{k} {v:+.1%}" for k, v in fit_residuals.items()) +
+                      "); keeping the search's check", file=stream, flush=True)
+        else:
+            print("calibrate: no refinement, the runs beside the check do not rise "
+                  "steadily (the jitter outweighs the window; a larger --refine)",
+                  file=stream, flush=True)
+    unc = uncertainty(points, r, t_mu, res, per_t_mu, line)
+    ident = None
+    if check_identifiable:
+        # (6) the other end of the degeneracy: sigma_t met at c_mu = 0 (or at the probe's
+        # c_mu/t_mu when c_mu = 0 was found), does that set pass as well?
+        r_alt = 0.0 if r > 0 else r_probe
+        t_alt = targets.sigma_t / (s_zero if r > 0 else per_t_mu[r_probe])
+        res_alt = run(f"identifiability: c_mu/t_mu = {r_alt:g}", kn, t_alt, r_alt * t_alt)
+        ident = identifiability(targets, res_alt, {"t_mu": t_alt, "c_mu": r_alt * t_alt},
+                                {"t_mu": t_mu, "c_mu": r * t_mu}, tols)
+        if not ident["identifiable"]:
+            bar = "!" * 78
+            print(f"{bar}\nWARNING: {ident['message']}\n{bar}", file=stream, flush=True)
+    params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
+    return {"params": params, "results": res, "residuals": residuals, "tolerances": tols,
+            "uncertainty": unc, "identifiability": ident, "record": progress.record}
 
 
 def include_file(path, result, targets: Targets, note=""):
     p = result["params"]
+    ident = result.get("identifiability")
     text = (f"# Parameter include file written by postprocess/calibrate.py {note}\n"
             f"# targets: UCS {targets.ucs:g} kN/m2, sigma_t {targets.sigma_t:g} kN/m2, "
             f"E {targets.E:g} MPa; residuals: " +
             ", ".join(f"{k} {v:+.2%}" for k, v in result["residuals"].items()) + "\n"
-            "# Read with -var params_file <this file>: `index` variables, so -var wins.\n"
+            + (f"# WARNING: {ident['message']}\n" if ident and not ident["identifiable"] else "")
+            + "# Read with -var params_file <this file>: `index` variables, so -var wins.\n"
             f"variable kn   index {p['kn']:.6g}\n"
             f"variable kt   index {p['kt']:.6g}\n"
             f"variable t_mu index {p['t_mu']:.6g}\n"
@@ -330,6 +436,9 @@ def main(argv=None):
     p.add_argument("--noise-k", type=float, default=2.0,
                    help="accept a target within this many standard errors of the seed mean "
                         "when that is wider than --tol (0: --tol alone)")
+    p.add_argument("--refine", type=float, default=0.15,
+                   help="after the search, a line through runs at c_mu/t_mu x (1 -+ REFINE) "
+                        "and the check gives the ratio (0: off)")
     p.add_argument("--seeds", type=int, default=1,
                    help="specimen seeds per evaluation (their mean; the scatter sets the "
                         "tolerance of the c_mu search and the uncertainties)")
@@ -344,7 +453,8 @@ def main(argv=None):
             raise CalibrationError(f"--seeds {a.seeds}: give 1 or more specimen seeds")
         result = calibrate(targets, lab_measure(out, a.size, a.envelope, a.tension, a.np,
                                                 a.seeds),
-                           r_max=a.r_max, tol=a.tol, record=record, noise_k=a.noise_k)
+                           r_max=a.r_max, tol=a.tol, record=record, noise_k=a.noise_k,
+                           refine=a.refine)
     except CalibrationError as err:
         (out / "record.json").write_text(json.dumps({"error": str(err), "record": record},
                                                     indent=1) + "\n")

@@ -168,7 +168,7 @@ def test_the_search_stops_at_the_scatter_and_reports_it():
     m = jittered(kn, t_mu, c_mu, ())
     out = io.StringIO()
     res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), jittered, tol=0.01,
-                        max_iter=30, max_passes=5, stream=out)
+                        max_iter=30, max_passes=5, stream=out, refine=0)
     u = res["uncertainty"]
     assert u["q_rel"] == pytest.approx(0.06 * np.sqrt(2.0 / 3.0))
     assert abs(res["params"]["c_mu"] - c_mu) <= 3 * u["c_mu_sd"]
@@ -189,13 +189,83 @@ def test_c_mu_zero_within_the_scatter_is_probed_for_what_it_hides():
     assert res["params"]["c_mu"] == 0.0
     assert any(r["what"].endswith("c_mu/t_mu = 0.25") for r in res["record"])
     u = res["uncertainty"]
-    probe = [r for r in res["record"] if r["what"].endswith("c_mu/t_mu = 0.25")][-1]["result"]
+    probe = [r for r in res["record"] if r["what"].startswith("pass") and
+             r["what"].endswith("c_mu/t_mu = 0.25")][-1]["result"]
     first = [r for r in res["record"] if r["what"].endswith("c_mu = 0")][-1]["result"]
     slope = (probe["ucs"] / probe["sigma_t"] - first["ucs"] / first["sigma_t"]) / 0.25
     assert u["dq_dr"] == pytest.approx(slope)
     q = res["results"]["ucs"] / res["results"]["sigma_t"]
     assert u["c_mu_sd"] == pytest.approx(q * u["q_rel"] / slope * res["params"]["t_mu"])
     assert u["c_mu_rel"] is None
+
+
+def rough(kn, t_mu, c_mu, tests, amplitude=0.01):
+    """The synthetic model with UCS jittering by +-1 % as c_mu/t_mu changes (each crack a
+    step): a search that stops within the tolerance lands off the root by up to
+    tol / (dln q / dln r), 0.14 here at c_mu/t_mu = 0.25."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] *= 1 + amplitude * np.sin(2e2 * c_mu / t_mu + 3.0 * np.log(t_mu))
+    return m
+
+
+def test_the_refining_line_averages_the_jitter_near_the_root():
+    kn, t_mu, c_mu = 1.5e8, 700.0, 175.0
+    m = rough(kn, t_mu, c_mu, ())
+    t = cal.Targets(m["ucs"], m["sigma_t"], m["E"])
+    searched = cal.calibrate(t, rough, tol=0.05, refine=0, stream=io.StringIO())
+    refined = cal.calibrate(t, rough, tol=0.05, refine=0.15, stream=io.StringIO())
+    # the tolerance alone leaves c_mu far off; the line through three runs brings it close
+    assert abs(searched["params"]["c_mu"] / c_mu - 1) > 0.1
+    assert refined["params"]["c_mu"] == pytest.approx(c_mu, rel=0.05)
+    assert refined["params"]["t_mu"] == pytest.approx(t_mu, rel=0.01)
+    assert [r["what"] for r in refined["record"]].count("refine: check") == 1
+    # the reported slope is the line's: dq/dr = 3.8 / (1 + r)^2 = 2.43 at r = 0.25, +-jitter
+    assert refined["uncertainty"]["dq_dr"] == pytest.approx(2.43, rel=0.15)
+
+
+def degenerate(kn, t_mu, c_mu, tests):
+    """UCS/sigma_t a function of sigma_t/kn alone (the drift), c_mu acting only through
+    sigma_t: every (t_mu, c_mu) with the same sigma_t meets the same targets, as the small
+    specimens nearly do at c_mu/t_mu = 0.25 (tension2d/README.md, run A)."""
+    m = synthetic(kn, t_mu, c_mu, tests)
+    m["ucs"] = m["sigma_t"] * 3.6 * (m["sigma_t"] / (kn * 1e-6)) ** 0.3
+    return m
+
+
+@pytest.mark.parametrize("c_mu", [175.0, 0.0])
+def test_unidentifiable_c_mu_is_a_loud_warning_that_says_what_to_change(c_mu, tmp_path):
+    m = degenerate(1.5e8, 700.0, c_mu, ())
+    t = cal.Targets(m["ucs"], m["sigma_t"], m["E"])
+    out = io.StringIO()
+    res = cal.calibrate(t, degenerate, tol=0.05, stream=out)
+    ident = res["identifiability"]
+    assert not ident["identifiable"]
+    # the other set has another c_mu and meets sigma_t, so UCS too
+    assert abs(ident["alternative"]["c_mu"] - res["params"]["c_mu"]) > 0.2 * 700.0
+    assert max(abs(v) for v in ident["residuals_alt"].values()) < 1e-9
+    text = out.getvalue()
+    assert "WARNING: c_mu is not identifiable" in text and "What to change" in text
+    assert "# WARNING: c_mu is not identifiable" in cal.include_file(tmp_path / "p.in", res, t)
+
+
+def test_identifiable_c_mu_passes_the_check():
+    """On the synthetic model at c_mu/t_mu = 0.5, c_mu = 0 at the same sigma_t gives a ratio
+    3.6 against 4.87: 26 % off, far outside the 2 % tolerance."""
+    res = cal.calibrate(targets_of(1.5e8, 700.0, 350.0), synthetic, tol=0.02,
+                        stream=io.StringIO())
+    ident = res["identifiability"]
+    assert ident["identifiable"] and ident["message"] == ""
+    assert ident["alternative"]["c_mu"] == 0.0
+    assert ident["q_alt"] == pytest.approx(3.6)
+    assert ident["separation"] == pytest.approx((1 - 3.6 / (3.6 + 3.8 / 3)) / 0.02)
+    assert res["record"][-1]["what"] == "identifiability: c_mu/t_mu = 0"
+
+
+def test_refine_outside_its_range_is_an_error():
+    with pytest.raises(cal.CalibrationError) as err:
+        cal.calibrate(targets_of(1e8, 500.0, 250.0), synthetic, refine=0.6,
+                      stream=io.StringIO())
+    assert "refine = 0.6: give 0 (off) or a fraction below 0.5" in str(err.value)
 
 
 @pytest.mark.long
