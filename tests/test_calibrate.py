@@ -2,6 +2,7 @@
 the dependences it assumes (seconds), bad targets, the parameter include file read by a
 scene, and, marked long, recovering a known parameter set from its own reduced tests."""
 import io
+import json
 import sys
 from pathlib import Path
 
@@ -270,19 +271,23 @@ def test_refine_outside_its_range_is_an_error():
 
 @pytest.mark.long
 def test_recovers_a_known_set_from_its_own_reduced_tests(tmp_path):
-    """Synthetic targets from the small specimens of seeds 1-3 (their means) at kn 1.5e8,
-    t_mu 700, c_mu 350 N (c_mu/t_mu = 0.5, inside the range where UCS/sigma_t rises with
-    it): the driver, on the same three seeds, must meet the targets within its tolerances
-    (5 %, or two standard errors of the seed mean where that is wider), find kn and t_mu
-    within 5 % and c_mu within three of the standard errors it reports from the seed
-    scatter (about 20 %: c_mu is not recovered to 5 % on these specimens; about 36 runs of
-    1-8 s; tension2d/README.md has the measured runs). At c_mu/t_mu = 0.25 the targets do
-    not pin c_mu at all (c_mu = 0 with a larger t_mu meets them), which the README records."""
-    measure = cal.lab_measure(tmp_path, size="small", seeds=3)
+    """Synthetic targets from the small specimens of seeds 1-6 (their means) at kn 1.5e8,
+    t_mu 700, c_mu 350 N: c_mu/t_mu = 0.5, where sigma_t no longer depends on c_mu (t_mu
+    is fixed by the tension test alone) and UCS/sigma_t still rises with it, far above what
+    c_mu = 0 gives at the same sigma_t (at 0.25 the two cannot be told apart: run A of
+    tension2d/README.md). The driver, on the same six seeds, with the tolerance 3 % and no
+    widening by the seed scatter (the targets come from these very packings) and the
+    refining line, must meet the targets, state c_mu identifiable and find kn, t_mu and
+    c_mu within 5 % (about 20 evaluations of 12 runs; calibration_runs.json has them).
+    The record is left in tmp_path/record.json."""
+    measure = cal.lab_measure(tmp_path, size="small", seeds=6)
     known = {"kn": 1.5e8, "t_mu": 700.0, "c_mu": 350.0}
     m = measure(known["kn"], known["t_mu"], known["c_mu"], ("compression", "tension"))
-    res = cal.calibrate(cal.Targets(m["ucs"], m["sigma_t"], m["E"]), measure, tol=0.05)
+    targets = cal.Targets(m["ucs"], m["sigma_t"], m["E"])
+    res = cal.calibrate(targets, measure, tol=0.03, noise_k=0, refine=0.15)
+    (tmp_path / "record.json").write_text(json.dumps({"known": known, "targets": m,
+                                                      **res}, indent=1) + "\n")
     assert all(abs(v) <= res["tolerances"][k] for k, v in res["residuals"].items())
-    for name in ("kn", "t_mu"):
-        assert res["params"][name] == pytest.approx(known[name], rel=0.05), res
-    assert abs(res["params"]["c_mu"] - known["c_mu"]) <= 3 * res["uncertainty"]["c_mu_sd"], res
+    assert res["identifiability"]["identifiable"], res["identifiability"]
+    for name in ("kn", "t_mu", "c_mu"):
+        assert res["params"][name] == pytest.approx(known[name], rel=0.05), res["params"]
