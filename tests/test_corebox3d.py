@@ -115,3 +115,47 @@ def test_start_check_script_on_a_tiny_core(tmp_path, liggghts_bin):
     assert r["full_run_steps"] == 10_000_000
     assert r["full_run_core_hours"] == pytest.approx(
         1e7 * r["atoms_end"] / r["particle_steps_per_core_s"] / 3600)
+
+
+def test_full_scale_cluster_job_is_prepared_and_runs_through_the_template(tmp_path,
+                                                                          liggghts_bin):
+    """cluster_full_s20.sh on a 12 x 24 mm core: it prepares the work folder (specimen,
+    box, scene, common), submits ../cluster/run_case.sbatch from the run folder with the
+    full case's variables (S = 20, slabs pz = NTASKS), and that job, run here with a
+    stand-in sbatch and a stop step, starts the case and checkpoints it."""
+    from slaking_tools.mpi import mpi_environment
+    calls = tmp_path / "sbatch.calls"
+    (tmp_path / "bin").mkdir()
+    fake = tmp_path / "bin" / "sbatch"
+    fake.write_text(f'#!/bin/sh\necho "$(pwd)|$@" >> {calls}\n')
+    fake.chmod(0o755)
+    out = tmp_path / "full"
+    env = mpi_environment()
+    env.update(PATH=f"{fake.parent}:{env['PATH']}", OUT=str(out), NTASKS="1",
+               CHECKPOINT_EVERY="100", DIAMETER="0.012", LENGTH="0.024", D_MEAN="2e-3", NP_SPEC="1",
+               LIGGGHTS=str(liggghts_bin))
+    subprocess.run(["bash", str(SCRIPTS / "corebox3d" / "cluster_full_s20.sh")], env=env,
+                   check=True, capture_output=True, timeout=300)
+    cwd, args = calls.read_text().splitlines()[0].split("|", 1)
+    run = out / "run"
+    assert Path(cwd) == run
+    for name in ("specimen.data", "in.corebox3d", "trough.stl", "end_lo.stl", "end_hi.stl"):
+        assert (run / name).exists(), name
+    assert (out / "common" / "contact_bond.in").exists()
+    assert "--ntasks=1" in args and args.endswith("input-scripts/cluster/run_case.sbatch")
+    case_vars = args.split("CASE_VARS=")[1].rsplit(" ", 1)[0]
+    for words in ("-var speedup 20", "-var pz 1", "-var checkpoint_every 100",
+                  "-var bond_gap_tolerance 1e-4"):
+        assert words in case_vars, words
+    # the submitted job, as SLURM would start it, stopped after 200 steps
+    env.update({"SLURM_SUBMIT_DIR": str(run), "SLURM_JOB_ID": "7", "SLURM_NTASKS": "1",
+                "CASE_SCRIPT": "in.corebox3d",
+                "CASE_VARS": case_vars + " -var stop_step 200"})
+    done = subprocess.run(["bash", str(SCRIPTS / "cluster" / "run_case.sbatch")], cwd=run,
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert (run / "stop.restart").exists() and (run / "ckpt.1.restart").exists()
+    log = (run / "log.7.liggghts").read_text()
+    steps = [int(l.split()[8]) for l in log.splitlines() if l.startswith("Loop time of")]
+    assert sum(steps) == 200
+    assert np.loadtxt(run / "counts.0.txt", comments="#", ndmin=2)[0, 6] > 0  # bonds formed
