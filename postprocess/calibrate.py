@@ -4,7 +4,8 @@ t_mu and c_mu of the paper's model, by root-finding on their monotone dependence
 the reduced 2D tests of lab_tests.py. One command:
 
     /usr/bin/python3 calibrate.py --ucs 650 --sigma-t 120 --E 40 --out calib \
-        [--tension direct|brazilian] [--envelope shifted] [--size small] [--tol 0.05]
+        [--tension direct|brazilian] [--envelope shifted] [--size small] [--tol 0.05] \
+        [--seeds 3] [--noise-k 2] [--refine 0.15]
 
 Targets are per unit thickness as the 2D tests give them: UCS and sigma_t in kN/m2, E in
 MPa. Writes OUT/params.in (a parameter include file: `-var params_file` of the scenes in
@@ -23,7 +24,12 @@ change; (3) t_mu = sigma_t target / (sigma_t per unit t_mu at r), c_mu = r t_mu;
 check run. While a residual is above tol, another pass from the checked kn and t_mu (the
 ratio drifts a little with t_mu/kn: 3.0, 3.6, 4.0 at t_mu 250, 500, 1000 N, c_mu = 0); kn
 is then the check's correction, not E at c_mu = 0 again (E rises by a few % with c_mu:
-bonds slide less on the rise, 60.3 against 63.9 MPa at c_mu 0 and 355 N).
+bonds slide less on the rise, 60.3 against 63.9 MPa at c_mu 0 and 355 N). (5) Refining
+line (--refine): runs at r (1 -+ refine) beside the passing check and a least-squares line
+through the three give r (the tests' strengths jump from crack to crack). (6) Identifiability:
+the set at the other end of the degeneracy (c_mu = 0, or c_mu/t_mu = 0.25 when c_mu = 0 was
+found, with sigma_t met) is run; if it meets the targets too, a loud warning says c_mu is
+not identifiable from them and what to change (also in record.json and params.in).
 """
 from __future__ import annotations
 
