@@ -6,7 +6,8 @@
 # specimen.data (prepare_specimen.py cylinder3d --diameter 0.05 --length 0.32 --d-mean 4e-3
 # --seed 1), the STL files (make_core_box_stl.py --core-diameter 0.05 --core-length 0.32)
 # and in.corebox3d. Measured with it: STOP=200 TAG=probe THERMO=100 (1.79 s for 200 steps),
-# then STOP=125000 TAG=0 THERMO=5000 CKPT=62500 (1,815 s).
+# then STOP=125000 TAG=0 THERMO=5000 CKPT=62500 (1,815 s); session 5: the whole cycle,
+# STOP=0 TAG=0 THERMO=5000 CKPT=25000 (3,492 s).
 STOP=${STOP:-125000}
 TAG=${TAG:-0}
 exec nice -n 10 ${LIGGGHTS:-../../../build/liggghts} -in in.corebox3d -echo none -log log.$TAG \
