@@ -223,7 +223,7 @@ def identifiability(targets, res_alt, alt, found, tols):
 
 def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.05,
               max_iter=6, max_passes=3, stream=sys.stdout, record=None, noise_k=2.0,
-              r_probe=0.25, refine=0.15, check_identifiable=True):
+              r_probe=0.25, refine=0.15):
     """measure(kn, t_mu, c_mu, tests) -> {"ucs": kN/m2, "sigma_t": kN/m2, "E": MPa} for the
     tests asked ("compression" gives ucs and E, "tension" gives sigma_t).
     Each pass finds c_mu/t_mu at the current t_mu, scales t_mu to sigma_t and checks; the
@@ -237,8 +237,9 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
     refine > 0: once a check passes, two more runs at c_mu/t_mu x (1 -+ refine) and a
     least-squares line through them and the check (line_root) give the ratio, averaging
     the jitter of the reduced tests; its check replaces the search's when it passes too.
-    check_identifiable: one run at c_mu = 0 with the t_mu that meets sigma_t there tells
-    whether the targets fix c_mu at all (identifiability(); a loud warning if not).
+    Last, one run at the other end of the degeneracy (c_mu = 0 with sigma_t met, or the
+    probe's c_mu/t_mu when c_mu = 0 was found) tells whether the targets fix c_mu at all
+    (identifiability(); a loud warning if not).
     Returns {"params", "results", "residuals", "tolerances", "uncertainty",
     "identifiability", "record"}."""
     targets.check()
@@ -291,10 +292,9 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
         tol_q = max(tol, noise_k * ratio_noise(first))
         if abs(q_lo / q_target - 1) <= tol_q:
             r = 0.0
-            if (ratio_noise(first) > 0 or check_identifiable) and len(points) == 1:
-                # c_mu = 0 meets the ratio: one probe at r_probe gives the slope dq/dr (the
-                # c_mu the scatter hides) and sigma_t there (the identifiability check)
-                q_of_r(r_probe)
+            # c_mu = 0 meets the ratio: one probe at r_probe gives the slope dq/dr (the c_mu
+            # the scatter hides) and sigma_t there (for the identifiability check)
+            q_of_r(r_probe)
         else:
             r = bisect_ratio(q_of_r, q_target, 0.0, r_max, tol_q, max_iter, q_lo=q_lo)[0]
         t_mu = targets.sigma_t / per_t_mu[r]
@@ -338,18 +338,16 @@ def calibrate(targets: Targets, measure, kn0=1e8, t_mu0=500.0, r_max=2.0, tol=0.
                   "steadily (the jitter outweighs the window; a larger --refine)",
                   file=stream, flush=True)
     unc = uncertainty(points, r, t_mu, res, per_t_mu, line)
-    ident = None
-    if check_identifiable:
-        # (6) the other end of the degeneracy: sigma_t met at c_mu = 0 (or at the probe's
-        # c_mu/t_mu when c_mu = 0 was found), does that set pass as well?
-        r_alt = 0.0 if r > 0 else r_probe
-        t_alt = targets.sigma_t / (s_zero if r > 0 else per_t_mu[r_probe])
-        res_alt = run(f"identifiability: c_mu/t_mu = {r_alt:g}", kn, t_alt, r_alt * t_alt)
-        ident = identifiability(targets, res_alt, {"t_mu": t_alt, "c_mu": r_alt * t_alt},
-                                {"t_mu": t_mu, "c_mu": r * t_mu}, tols)
-        if not ident["identifiable"]:
-            bar = "!" * 78
-            print(f"{bar}\nWARNING: {ident['message']}\n{bar}", file=stream, flush=True)
+    # (6) the other end of the degeneracy: sigma_t met at c_mu = 0 (or at the probe's
+    # c_mu/t_mu when c_mu = 0 was found), does that set pass as well?
+    r_alt = 0.0 if r > 0 else r_probe
+    t_alt = targets.sigma_t / (s_zero if r > 0 else per_t_mu[r_probe])
+    res_alt = run(f"identifiability: c_mu/t_mu = {r_alt:g}", kn, t_alt, r_alt * t_alt)
+    ident = identifiability(targets, res_alt, {"t_mu": t_alt, "c_mu": r_alt * t_alt},
+                            {"t_mu": t_mu, "c_mu": r * t_mu}, tols)
+    if not ident["identifiable"]:
+        bar = "!" * 78
+        print(f"{bar}\nWARNING: {ident['message']}\n{bar}", file=stream, flush=True)
     params = {"kn": kn, "kt": 0.25 * kn, "t_mu": t_mu, "c_mu": r * t_mu}
     return {"params": params, "results": res, "residuals": residuals, "tolerances": tols,
             "uncertainty": unc, "identifiability": ident, "record": progress.record}
