@@ -622,14 +622,21 @@ double FixMoisture::stable_limit()
   const int dim = domain->dimension;
   const bool wet = phase == BATH_IMMERSED && h_wet_ > 0.;
   const bool drying = phase == BATH_DRYING;
-  double local = HUGE_VAL;
+  // divide only where the quotient can lower the minimum L: fl(V/c) < L needs
+  // V < L c exactly, which V <= fl(L (1 + 1e-15)) c cannot miss (rounding is
+  // below 1e-15 relative); c = 0 gives no limit (and fails the test: inf*0 is NaN)
+  double local = HUGE_VAL, bound = HUGE_VAL;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double c = total[i];
     if (wet && exposed[i] == EXPOSED_TO_WATER) c += h_wet_*exposed_area(radius[i], dim);
     if (drying && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*exposed_area(radius[i], dim);
+    if (!(vol[i] <= bound*c)) continue;
     const double limit = stable_substep(vol[i], c);
-    local = limit < local ? limit : local;
+    if (limit < local) {
+      local = limit;
+      bound = local*(1. + 1e-15);
+    }
   }
   double global = HUGE_VAL;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -900,15 +907,16 @@ void FixMoisture::apply_swelling(bool only_changed)
   double **const x_build = x_build_;
   const double *const r_build = r_build_;
   int exceeded = 0;
+  grown_.resize(nlocal);
+  int *grown = grown_.data();
+  int n_grown = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || dini[i] <= 0. || (only_changed && phase[i] == 0.)) continue;
     const double r = 0.5*dini[i]*SwellingLaw::relative_diameter_of(law_theta, law_strain,
                                                                   law_rows, theta[i]);
     if (r == radius[i]) continue;
-    const double vol = particle_volume(r, dim);
     radius[i] = r;
-    if (keep_density) rmass[i] = density[i]*vol;
-    else if (density) density[i] = rmass[i]/vol;
+    grown[n_grown++] = i;
     if (check) {
       const double room = half_skin - cdf*std::max(0., r - r_build[i]);
       const double dx = x[i][0] - x_build[i][0];
@@ -916,6 +924,14 @@ void FixMoisture::apply_swelling(bool only_changed)
       const double dz = x[i][2] - x_build[i][2];
       if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
     }
+  }
+  // mass or density of the particles that changed size, in a loop of its own: the
+  // divisions of successive particles overlap instead of stalling the loop above
+  for (int k = 0; k < n_grown; k++) {
+    const int i = grown[k];
+    const double vol = particle_volume(radius[i], dim);
+    if (keep_density) rmass[i] = density[i]*vol;
+    else if (density) density[i] = rmass[i]/vol;
   }
   int exceeded_all = 0;
   MPI_Allreduce(&exceeded, &exceeded_all, 1, MPI_INT, MPI_MAX, world);

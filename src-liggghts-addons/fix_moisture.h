@@ -127,6 +127,7 @@ class FixMoisture : public Fix {
   bigint conducting_local_;   // conducting pairs counted on this rank
   std::vector<unsigned char> mine_, occupied_, free_, flooded_;  // exposure grid, kept
   std::vector<long> stack_;   // of the exposure flood fill
+  std::vector<int> grown_;    // particles whose radius apply_swelling changed
   int bath_phase_exposure_;   // phase the exposure was computed for
   bigint exposure_step_;
   bool bonds_;                // cohesion bond/linear: separated pairs conduct while bonded
