@@ -12,6 +12,8 @@ each and the median of the per-round ratios to `none` are reported:
   bath        fix moisture immersed from the surface through a transfer
               coefficient (exposure every 100 steps), swelling 1 + 0.1 theta
   bath_soft   bath, with wet bond strengths (the bond law reads theta per bond)
+  bath_rebuild  bath, the exposure recomputed at each neighbour build instead of
+              every 100 steps (exposure_every rebuild)
 
     /usr/bin/python3 bench/bench_moisture.py --n 60 --steps 2000 --reps 3
 
@@ -57,6 +59,8 @@ VARIANTS = {
     "closed_every10": (WATER + " every 10\n", ""),
     "bath": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", ""),
     "bath_soft": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1\n", "soft"),
+    "bath_rebuild": (WATER + " immerse 1e12 cycles 1 h_wet 1e-7 swell 0.1 "
+                     "exposure_every rebuild\n", ""),
 }
 
 
@@ -142,6 +146,8 @@ def main():
                     help="a build to time (repeatable); default: ours, named 'ours'")
     ap.add_argument("--perf", action="store_true",
                     help="also one perf record per variant and build: fix moisture's share")
+    ap.add_argument("--perf-reps", type=int, default=1,
+                    help="perf records per variant and build; the median share is reported")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     if args.perf and not shutil.which("perf"):
@@ -166,9 +172,15 @@ def main():
                 if v == "none":
                     continue
                 for b, path in binaries.items():
-                    share, loop = perf_share(path, scene(args.n, args.steps, v),
-                                             Path(tmp) / f"perf_{b}_{v}")
-                    perf[(b, v)] = {"share_percent": share, "loop_s": loop,
+                    shares, loops = [], []
+                    for rep in range(args.perf_reps):
+                        share, loop = perf_share(path, scene(args.n, args.steps, v),
+                                                 Path(tmp) / f"perf_{b}_{v}_{rep}")
+                        shares.append(share)
+                        loops.append(loop)
+                    share = statistics.median(shares)
+                    perf[(b, v)] = {"share_percent": share, "share_percent_runs": shares,
+                                    "loop_s": statistics.median(loops),
                                     "cost_vs_step_without_percent":
                                         100.0 * share / (100.0 - share)}
     result = {"lattice": f"{args.n} x {args.n} hexagonal cells", "steps": args.steps,

@@ -51,6 +51,8 @@ enum GlobalOutput {
 enum Exposure { NOT_EXPOSED = 0, EXPOSED_TO_WATER = 1, EXPOSED_TO_AIR = 2 };
 
 const int RESTART_VERSION = 1;
+// exposure_every rebuild: the exposure is recomputed at each neighbour-list build
+const int EXPOSURE_AT_REBUILD = 0;
 const double MAX_GRID_CELLS = 5e7;
 
 }  // namespace
@@ -65,7 +67,7 @@ FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
   fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
   clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt), advanced_to_(0.),
   inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
-  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
+  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), exposure_build_(-1), bonds_(false),
   x_build_(NULL), r_build_(NULL), nmax_build_(0)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
@@ -158,7 +160,15 @@ void FixMoisture::parse_args(int narg, char **arg)
       have_level_ = true;
     }
     else if (!strcmp(key, "grid")) grid_spacing_ = number_arg(key, val, 0., HUGE_VAL, "a spacing > 0 (m)");
-    else if (!strcmp(key, "exposure_every")) exposure_every_ = integer_arg(key, val, 1);
+    else if (!strcmp(key, "exposure_every")) {
+      char *end = NULL;
+      const long v = strtol(val, &end, 10);
+      if (!strcmp(val, "rebuild")) exposure_every_ = EXPOSURE_AT_REBUILD;
+      else if (end == val || *end != '\0' || v < 1 || v > 1000000000L)
+        error->all(FLERR, (std::string("Fix moisture: exposure_every = ") + val +
+                           ": allowed is an integer >= 1 or 'rebuild'").c_str());
+      else exposure_every_ = static_cast<int>(v);
+    }
     else if (!strcmp(key, "swell")) {
       swelling_law_ = SwellingLaw::linear(number_arg(key, val, -1., HUGE_VAL, "a strain > -1"));
       if (swelling_law_.strain[1] <= -1.)
@@ -425,8 +435,13 @@ void FixMoisture::post_force(int)
 void FixMoisture::advance(double t_begin, double dt_water)
 {
   const int phase = bath_.phase(t_begin);
-  if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
-    update_exposure(phase);
+  // 'rebuild': between two builds no particle has moved, or grown, by more than
+  // half the skin, and an opening crack has to widen by about two grid cells
+  // (a grid of a quarter diameter, a skin of about that) before water enters it
+  const bool exposure_due = exposure_every_ == EXPOSURE_AT_REBUILD
+    ? neighbor->ncalls != exposure_build_
+    : update->ntimestep - exposure_step_ >= exposure_every_;
+  if (phase != bath_phase_exposure_ || exposure_due) update_exposure(phase);
 
   const int nlocal = atom->nlocal;
   theta_before_.assign(fix_theta_->vector_atom, fix_theta_->vector_atom + nlocal);
@@ -718,6 +733,7 @@ void FixMoisture::update_exposure(int phase)
 {
   bath_phase_exposure_ = phase;
   exposure_step_ = update->ntimestep;
+  exposure_build_ = neighbor->ncalls;
   double *exposed = fix_exposed_->vector_atom;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) exposed[i] = NOT_EXPOSED;

@@ -86,7 +86,7 @@ class FixMoisture : public Fix {
   bool have_level_;
   double level_;              // water level along the up axis (y in 2D, z in 3D)
   double grid_spacing_;       // <= 0: half the mean diameter
-  int exposure_every_;
+  int exposure_every_;        // steps; EXPOSURE_AT_REBUILD: at each neighbour build
   bool swelling_;
   SlakingMoisture::SwellingLaw swelling_law_;
   bool keep_density_;
@@ -130,6 +130,7 @@ class FixMoisture : public Fix {
   std::vector<int> grown_;    // particles whose radius apply_swelling changed
   int bath_phase_exposure_;   // phase the exposure was computed for
   bigint exposure_step_;
+  bigint exposure_build_;     // neighbor->ncalls when the exposure was computed
   bool bonds_;                // cohesion bond/linear: separated pairs conduct while bonded
 
   // neighbour safety while swelling (as fix swell/shrink)

@@ -295,6 +295,43 @@ def test_opening_crack_wets_its_faces_sealed_void_stays_dry(run_liggghts, nprocs
     assert np.all(before[outer, EXPOSED] == 1)
 
 
+@pytest.mark.parametrize("exposure_every,wets", [("rebuild", True), ("100000", False)])
+def test_crack_opening_during_a_run_wets_with_exposure_at_rebuild(run_liggghts, exposure_every,
+                                                                     wets):
+    """exposure_every rebuild: the right part of a block moves away at 20 m/s during one
+    run (3.2 mm in 160 steps, a neighbour build every few steps): the opened crack's faces
+    get exposed and saturate, the sealed void stays dry. Recomputed only every 100,000
+    steps, the exposure of the start stays: the faces stay dry (the control)."""
+    pts = ms.hex_positions(28, 24)
+    void_centre = np.array([7 * ms.A, 12 * ROW, 0])
+    pts = pts[np.linalg.norm(pts - void_centre, axis=1) > 2.2 * ms.A]
+    lo, hi = ms.box_of(pts, margin=8 * ms.D_P)
+    x_cut = 17.75 * ms.A
+    script = (ms.header(2, lo, hi) + ms.atoms(pts)
+              + "neighbor 2e-4 bin\nneigh_modify delay 0\n" + ms.bs.properties()
+              + ms.bs.pair_style() + "timestep 1e-6\n"
+              f"region right block {x_cut!r} INF INF INF INF INF units box\n"
+              "group right region right\n"
+              "fix away right move linear 20.0 0.0 0.0\n"
+              f"fix m all moisture D {DIFF} time_scale 1e6 coordination 6 immerse 1e9 "
+              f"cycles 1 exposure_every {exposure_every}\n" + ms.MOIST_THERMO + "thermo 20\n"
+              + ms.DUMP.format(every=160) + "run 160\n")
+    run = run_liggghts(script)
+    first, last = frames_of(run)[0], frames_of(run)[160]
+    x, y = first[:, X], first[:, Y]
+    near_void = np.linalg.norm(first[:, X:Z + 1] - void_centre, axis=1) < 3.3 * ms.A
+    crack_face = np.abs(x - x_cut) < 0.8 * ms.A
+    inside = (y > 2 * ROW) & (y < 21 * ROW)
+    assert (crack_face & inside).sum() >= 30
+    assert np.all(first[crack_face & inside, EXPOSED] == 0)
+    assert np.all(last[near_void, EXPOSED] == 0) and np.all(last[near_void, THETA] < 0.05)
+    faces = last[crack_face & inside]
+    if wets:
+        assert np.all(faces[:, EXPOSED] == 1) and np.all(faces[:, THETA] == 1.0)
+    else:
+        assert np.all(faces[:, EXPOSED] == 0) and np.all(faces[:, THETA] < 0.05)
+
+
 def test_water_level_wets_only_below_it(run_liggghts):
     pts = ms.hex_positions(16, 16)
     lo, hi = ms.box_of(pts)
@@ -377,6 +414,8 @@ def test_theta_set_outside_its_range_is_an_error(run_liggghts):
     ("D 1e-9 immerse 10 dry 10 cycles 1", ["h_dry", "> 0"]),
     ("D 1e-9 time_scale 1e9 coordination 6 substeps 1", ["substeps = 1", "stability limit",
                                                          "substeps >= 5"]),
+    ("D 1e-9 exposure_every 0", ["exposure_every = 0", "integer >= 1 or 'rebuild'"]),
+    ("D 1e-9 exposure_every often", ["exposure_every = often", "integer >= 1 or 'rebuild'"]),
     ("time_scale 2", ["missing keyword D"]),
     ("D 1e-9 wet 2", ["unknown keyword 'wet'"]),
 ])
