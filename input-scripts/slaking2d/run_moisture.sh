@@ -15,7 +15,8 @@
 # its t_mu, t_mu_wet and c_mu are used, and T_MU, T_MU_WET, C_MU are ignored),
 # T_MU (dry, N, default 100), T_MU_WET (N, default 10; -1: no softening),
 # C_MU (default 0, the paper's), SPEEDUP (S, default 200), SIZE (m, default 0.03),
-# WATER_SCALE (water seconds per paper second, default 2.5e4), VARIANTS ("uniform
+# WATER_SCALE (water seconds per paper second, default 2.5e4), H_WET, H_DRY (transfer
+# coefficients, m/s, default swell_moisture.in's 6e-8), VARIANTS ("uniform
 # moisture"), OUT (default results_moisture), NP (default 2), LIGGGHTS, CACHE,
 # FRAGMENTS (yes: also the fragments at the snapshot times and the slaking indices,
 # postprocess/slaking_indices.py; default no).
@@ -32,6 +33,9 @@ c_mu=${C_MU:-0}
 speedup=${SPEEDUP:-200}
 size=${SIZE:-0.03}
 water_scale=${WATER_SCALE:-2.5e4}
+transfer=()
+[ -n "${H_WET:-}" ] && transfer+=(-var h_wet "$H_WET")
+[ -n "${H_DRY:-}" ] && transfer+=(-var h_dry "$H_DRY")
 variants=${VARIANTS:-"uniform moisture"}
 out=${OUT:-results_moisture}
 case $out in /*) ;; *) out=$here/$out ;; esac
@@ -64,7 +68,7 @@ for variant in $variants; do
   case $variant in
     uniform)  swell=(-var swell_file ../common/swell_fix.in) ;;
     moisture) swell=(-var swell_file ../common/swell_moisture.in "${wet_strength[@]}"
-                     -var water_scale "$water_scale") ;;
+                     -var water_scale "$water_scale" "${transfer[@]}") ;;
     *) echo "moisture: variant $variant; allowed: uniform, moisture" >&2; exit 2 ;;
   esac
   if [ -n "$params" ]; then
