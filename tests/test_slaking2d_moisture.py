@@ -53,14 +53,14 @@ DRY_WET_SETS = {"params_mudstone_dry_wet.in": 0.90, "params_mudstone_slaking.in"
 
 
 @pytest.mark.parametrize("wet", [0, 1])
-@pytest.mark.parametrize("name", sorted(DRY_WET_SETS))
+@pytest.mark.parametrize("set_file", sorted(DRY_WET_SETS))
 def test_dry_wet_parameter_file_gives_the_dry_or_the_saturated_strength(tmp_path, liggghts_bin,
-                                                                        wet, name):
+                                                                        wet, set_file):
     """A dry/wet parameter file: t_mu is t_mu_dry, or t_mu_wet with -var wet 1, the wet
     strength is the stated fraction of the dry one, and a -var on the command line still
     wins."""
     from slaking_tools import harness
-    params = REPO / "input-scripts" / "common" / name
+    params = REPO / "input-scripts" / "common" / set_file
     script = (f"include {params}\n"
               'print "STRENGTHS ${t_mu} ${t_mu_dry} ${t_mu_wet} ${c_mu}"\n')
     values = {}
@@ -70,7 +70,7 @@ def test_dry_wet_parameter_file_gives_the_dry_or_the_saturated_strength(tmp_path
         values[name] = [float(v) for v in line.split()[1:]]
     t_mu, t_dry, t_wet, c_mu = values["file"]
     assert 0 <= t_wet <= t_dry and c_mu == 0.0
-    assert 1 - t_wet / t_dry == pytest.approx(DRY_WET_SETS[name], abs=1e-12)
+    assert 1 - t_wet / t_dry == pytest.approx(DRY_WET_SETS[set_file], abs=1e-12)
     assert t_mu == (t_wet if wet else t_dry)
     assert values["override"][0] == 123.5
 
