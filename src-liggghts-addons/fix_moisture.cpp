@@ -51,6 +51,8 @@ enum GlobalOutput {
 enum Exposure { NOT_EXPOSED = 0, EXPOSED_TO_WATER = 1, EXPOSED_TO_AIR = 2 };
 
 const int RESTART_VERSION = 1;
+// exposure_every rebuild: the exposure is recomputed at each neighbour-list build
+const int EXPOSURE_AT_REBUILD = 0;
 const double MAX_GRID_CELLS = 5e7;
 
 }  // namespace
@@ -65,7 +67,7 @@ FixMoisture::FixMoisture(LAMMPS *lmp, int narg, char **arg) :
   fix_theta_(NULL), fix_dini_(NULL), fix_phase_(NULL), fix_exposed_(NULL),
   clock_time_(0.), clock_step_(update->ntimestep), clock_dt_(update->dt), advanced_to_(0.),
   inflow_(0.), inflow_restart_(0.), last_substeps_(0), last_limit_(HUGE_VAL),
-  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), bonds_(false),
+  conducting_local_(0), cand_valid_(false), cand_build_(-1), cand_kappa_(0.), bath_phase_exposure_(-1), exposure_step_(-1), exposure_build_(-1), bonds_(false),
   x_build_(NULL), r_build_(NULL), nmax_build_(0)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
@@ -158,7 +160,15 @@ void FixMoisture::parse_args(int narg, char **arg)
       have_level_ = true;
     }
     else if (!strcmp(key, "grid")) grid_spacing_ = number_arg(key, val, 0., HUGE_VAL, "a spacing > 0 (m)");
-    else if (!strcmp(key, "exposure_every")) exposure_every_ = integer_arg(key, val, 1);
+    else if (!strcmp(key, "exposure_every")) {
+      char *end = NULL;
+      const long v = strtol(val, &end, 10);
+      if (!strcmp(val, "rebuild")) exposure_every_ = EXPOSURE_AT_REBUILD;
+      else if (end == val || *end != '\0' || v < 1 || v > 1000000000L)
+        error->all(FLERR, (std::string("Fix moisture: exposure_every = ") + val +
+                           ": allowed is an integer >= 1 or 'rebuild'").c_str());
+      else exposure_every_ = static_cast<int>(v);
+    }
     else if (!strcmp(key, "swell")) {
       swelling_law_ = SwellingLaw::linear(number_arg(key, val, -1., HUGE_VAL, "a strain > -1"));
       if (swelling_law_.strain[1] <= -1.)
@@ -425,8 +435,13 @@ void FixMoisture::post_force(int)
 void FixMoisture::advance(double t_begin, double dt_water)
 {
   const int phase = bath_.phase(t_begin);
-  if (phase != bath_phase_exposure_ || update->ntimestep - exposure_step_ >= exposure_every_)
-    update_exposure(phase);
+  // 'rebuild': between two builds no particle has moved, or grown, by more than
+  // half the skin, and an opening crack has to widen by about two grid cells
+  // (a grid of a quarter diameter, a skin of about that) before water enters it
+  const bool exposure_due = exposure_every_ == EXPOSURE_AT_REBUILD
+    ? neighbor->ncalls != exposure_build_
+    : update->ntimestep - exposure_step_ >= exposure_every_;
+  if (phase != bath_phase_exposure_ || exposure_due) update_exposure(phase);
 
   const int nlocal = atom->nlocal;
   theta_before_.assign(fix_theta_->vector_atom, fix_theta_->vector_atom + nlocal);
@@ -622,14 +637,21 @@ double FixMoisture::stable_limit()
   const int dim = domain->dimension;
   const bool wet = phase == BATH_IMMERSED && h_wet_ > 0.;
   const bool drying = phase == BATH_DRYING;
-  double local = HUGE_VAL;
+  // divide only where the quotient can lower the minimum L: fl(V/c) < L needs
+  // V < L c exactly, which V <= fl(L (1 + 1e-15)) c cannot miss (rounding is
+  // below 1e-15 relative); c = 0 gives no limit (and fails the test: inf*0 is NaN)
+  double local = HUGE_VAL, bound = HUGE_VAL;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double c = total[i];
     if (wet && exposed[i] == EXPOSED_TO_WATER) c += h_wet_*exposed_area(radius[i], dim);
     if (drying && exposed[i] == EXPOSED_TO_AIR) c += h_dry_*exposed_area(radius[i], dim);
+    if (!(vol[i] <= bound*c)) continue;
     const double limit = stable_substep(vol[i], c);
-    local = limit < local ? limit : local;
+    if (limit < local) {
+      local = limit;
+      bound = local*(1. + 1e-15);
+    }
   }
   double global = HUGE_VAL;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -711,6 +733,7 @@ void FixMoisture::update_exposure(int phase)
 {
   bath_phase_exposure_ = phase;
   exposure_step_ = update->ntimestep;
+  exposure_build_ = neighbor->ncalls;
   double *exposed = fix_exposed_->vector_atom;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) exposed[i] = NOT_EXPOSED;
@@ -900,15 +923,16 @@ void FixMoisture::apply_swelling(bool only_changed)
   double **const x_build = x_build_;
   const double *const r_build = r_build_;
   int exceeded = 0;
+  grown_.resize(nlocal);
+  int *grown = grown_.data();
+  int n_grown = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || dini[i] <= 0. || (only_changed && phase[i] == 0.)) continue;
     const double r = 0.5*dini[i]*SwellingLaw::relative_diameter_of(law_theta, law_strain,
                                                                   law_rows, theta[i]);
     if (r == radius[i]) continue;
-    const double vol = particle_volume(r, dim);
     radius[i] = r;
-    if (keep_density) rmass[i] = density[i]*vol;
-    else if (density) density[i] = rmass[i]/vol;
+    grown[n_grown++] = i;
     if (check) {
       const double room = half_skin - cdf*std::max(0., r - r_build[i]);
       const double dx = x[i][0] - x_build[i][0];
@@ -916,6 +940,14 @@ void FixMoisture::apply_swelling(bool only_changed)
       const double dz = x[i][2] - x_build[i][2];
       if (room < 0. || dx*dx + dy*dy + dz*dz > room*room) exceeded = 1;
     }
+  }
+  // mass or density of the particles that changed size, in a loop of its own: the
+  // divisions of successive particles overlap instead of stalling the loop above
+  for (int k = 0; k < n_grown; k++) {
+    const int i = grown[k];
+    const double vol = particle_volume(radius[i], dim);
+    if (keep_density) rmass[i] = density[i]*vol;
+    else if (density) density[i] = rmass[i]/vol;
   }
   int exceeded_all = 0;
   MPI_Allreduce(&exceeded, &exceeded_all, 1, MPI_INT, MPI_MAX, world);
