@@ -27,17 +27,10 @@ py=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
-mkdir -p "$out/run"
-if [ ! -f "$out/spec/specimen.data" ]; then
-  echo "cluster_full_s20: preparing the D $diameter x L $length m core (seed 1)"
-  $py "$repo/input-scripts/specimen/prepare_specimen.py" cylinder3d --diameter "$diameter" \
-    --length "$length" --d-mean "$d_mean" --seed 1 --np "${NP_SPEC:-2}" --workdir "$out/spec" \
-    --liggghts "$liggghts" > "$out/spec.log" 2>&1
-fi
-ln -sfn "$repo/input-scripts/common" "$out/common"
-cp "$out/spec/specimen.data" "$here/in.corebox3d" "$out/run/"
-$py "$here/make_core_box_stl.py" --core-diameter "$diameter" --core-length "$length" \
-  --outdir "$out/run" > /dev/null
+# shellcheck source=full_core_folder.sh
+. "$here/full_core_folder.sh"
+prepare_full_core cluster_full_s20 "${NP_SPEC:-2}"
+cp "$here/in.corebox3d" "$out/run/"
 radius=$($py -c "print($diameter / 2)")
 vars="-var core_radius $radius -var core_length $length -var d_mean $d_mean \
 -var speedup ${SPEEDUP:-20} -var bond_gap_tolerance ${GAP:-1e-4} -var snapshot_dt 0.25 \

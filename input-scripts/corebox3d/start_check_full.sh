@@ -30,17 +30,9 @@ py=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
 
-mkdir -p "$out/run"
-if [ ! -f "$out/spec/specimen.data" ]; then
-  echo "start check: preparing the D $diameter x L $length m core (seed 1, $np ranks)"
-  $py "$repo/input-scripts/specimen/prepare_specimen.py" cylinder3d --diameter "$diameter" \
-    --length "$length" --d-mean "$d_mean" --seed 1 --np "$np" --workdir "$out/spec" \
-    --liggghts "$liggghts" > "$out/spec.log" 2>&1
-fi
-ln -sfn "$repo/input-scripts/common" "$out/common"
-cp "$out/spec/specimen.data" "$out/run/specimen.data"
-$py "$here/make_core_box_stl.py" --core-diameter "$diameter" --core-length "$length" \
-  --outdir "$out/run" > /dev/null
+# shellcheck source=full_core_folder.sh
+. "$here/full_core_folder.sh"
+prepare_full_core "start check" "$np"
 radius=$($py -c "print($diameter / 2)")
 rm -f "$out/run/stop.restart" "$out/run"/ckpt.*.restart
 start=$(date +%s.%N)
