@@ -109,14 +109,14 @@ double FixMoisture::number_arg(const char *keyword, const char *value, double lo
   return v;
 }
 
-int FixMoisture::integer_arg(const char *keyword, const char *value, int lo)
+int FixMoisture::integer_arg(const char *keyword, const char *value, int lo, const char *or_word)
 {
   char *end = NULL;
   const long v = strtol(value, &end, 10);
   if (end == value || *end != '\0' || v < lo || v > 1000000000L) {
     char msg[256];
-    snprintf(msg, sizeof(msg), "Fix moisture: %s = %s: allowed is an integer >= %d", keyword,
-             value, lo);
+    snprintf(msg, sizeof(msg), "Fix moisture: %s = %s: allowed is an integer >= %d%s%s%s", keyword,
+             value, lo, or_word ? " or '" : "", or_word ? or_word : "", or_word ? "'" : "");
     error->all(FLERR, msg);
   }
   return static_cast<int>(v);
@@ -160,15 +160,8 @@ void FixMoisture::parse_args(int narg, char **arg)
       have_level_ = true;
     }
     else if (!strcmp(key, "grid")) grid_spacing_ = number_arg(key, val, 0., HUGE_VAL, "a spacing > 0 (m)");
-    else if (!strcmp(key, "exposure_every")) {
-      char *end = NULL;
-      const long v = strtol(val, &end, 10);
-      if (!strcmp(val, "rebuild")) exposure_every_ = EXPOSURE_AT_REBUILD;
-      else if (end == val || *end != '\0' || v < 1 || v > 1000000000L)
-        error->all(FLERR, (std::string("Fix moisture: exposure_every = ") + val +
-                           ": allowed is an integer >= 1 or 'rebuild'").c_str());
-      else exposure_every_ = static_cast<int>(v);
-    }
+    else if (!strcmp(key, "exposure_every"))
+      exposure_every_ = !strcmp(val, "rebuild") ? EXPOSURE_AT_REBUILD : integer_arg(key, val, 1, "rebuild");
     else if (!strcmp(key, "swell")) {
       swelling_law_ = SwellingLaw::linear(number_arg(key, val, -1., HUGE_VAL, "a strain > -1"));
       if (swelling_law_.strain[1] <= -1.)

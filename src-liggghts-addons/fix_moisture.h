@@ -47,7 +47,7 @@ class FixMoisture : public Fix {
   void parse_args(int narg, char **arg);
   double number_arg(const char *keyword, const char *value, double lo, double hi,
                     const char *range);
-  int integer_arg(const char *keyword, const char *value, int lo);
+  int integer_arg(const char *keyword, const char *value, int lo, const char *or_word = NULL);
   void read_swelling_table(const char *filename);
   void create_property(class FixPropertyAtom *&fix, const char *name, bool restart,
                        bool ghost, double value);
