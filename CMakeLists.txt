@@ -149,6 +149,15 @@ target_compile_options(liggghts PRIVATE -funroll-loops -fstrict-aliasing
 if(SLAKING_NATIVE)
   target_compile_options(liggghts PRIVATE -march=native)
 endif()
+# GCC caps the growth that inlining may add to a unit (inline-unit-growth, 40 %). The
+# unit that instantiates every contact law (lammps.cpp) reaches the cap, and then stock's
+# NormalModel<1>::surfacesIntersect, shared by all laws, loses an inlined call and gains a
+# stack frame: 4 instructions more per contact, depending on how much of our code is in
+# the unit (bench/README.md, issue 11). A wider cap makes it independent of that.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${WORK_SRC}/lammps.cpp PROPERTIES
+                              COMPILE_OPTIONS "--param=inline-unit-growth=80")
+endif()
 target_link_libraries(liggghts PRIVATE MPI::MPI_CXX ${VTK_LIBRARIES})
 if(JPEG_FOUND)
   target_compile_definitions(liggghts PRIVATE LAMMPS_JPEG)

@@ -17,6 +17,10 @@
     for it. An unbonded or broken contact never reaches this model's force
     code: it is exactly stock tangential history.
 
+    With rolling_friction bond/width, an intact bond's rolling resistance is
+    applied here too, right after the bond's forces, by that model's code
+    (rolling_bond_width_step.h): the rolling model then skips intact bonds.
+
     Bonds form only through the form_bonds command (bond_linear_formation.h).
     With fix moisture and wet strengths (bondTensileStrengthWet,
     bondShearStrengthWet) the envelope softens with the pair's water content
@@ -53,6 +57,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "bond_step_kernel.h"
 #include "bond_linear_formation.h"
 #include "moisture_kernel.h"
+#include "rolling_bond_width_step.h"
 #include "slaking_layout.h"
 
 namespace MODEL_PARAMS
@@ -90,7 +95,7 @@ namespace ContactModels {
       planar(false),
       reach_factor(0.),
       fix_events(NULL), fix_phase(NULL), fix_theta(NULL), fix_water_phase(NULL), softening(false),
-      ntypes_1(0)
+      rolling(lmp), ntypes_1(0)
     {
       history_offset = hsetup->add_history_value("bond_state", "0");
       hsetup->add_history_value("bond_ref_overlap", "0");
@@ -125,6 +130,8 @@ namespace ContactModels {
       }
       envelope = envelope_cutoff ? SlakingBond::ENVELOPE_CUTOFF
                : envelope_slip ? SlakingBond::ENVELOPE_SLIP : SlakingBond::ENVELOPE_SHIFTED;
+      // rolling_friction bond/width registers it (it is built after this model)
+      rolling.set_moment_offset(cmb->get_history_offset("rolling_moment"));
     }
 
     void connectToProperties(PropertyRegistry & registry)
@@ -188,6 +195,7 @@ namespace ContactModels {
           max_reach = std::max(max_reach, gap_tolerance + t.tensile_reach);
         }
       connect_water(registry);
+      if (rolling.active()) rolling.connect(registry);
 
       fix_events = static_cast<FixPropertyAtom*>(modify->find_fix_property(
           "bondEvents", "property/atom", "vector", SlakingBond::N_BOND_EVENTS, 0,
@@ -267,140 +275,15 @@ namespace ContactModels {
     }
 
   private:
-    // The normal model has applied kn*overlap - gamman*vn with this pair's
-    // sidata.gammat-style damping: the bond adds its reference pre-load, its
-    // shear spring and the tangential damping. DIM 2: a planar pair (see planar).
+    // The bond's step on a touching pair and on a pair at a gap, in
+    // cohesion_model_bond_linear.cpp: compiled in their own unit, they leave
+    // GCC's inlining in the pair styles' unit (stock's normal model) as it is.
     template<int DIM>
     __attribute__((noinline))
-    void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
-    {
-      double * const hist = &sidata.contact_history[history_offset];
-      double * const shear = &sidata.contact_history[shear_offset];
-      const bool update_history = sidata.computeflag && sidata.shearupdate;
-      if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
-
-      const TypePair &t = type_pair(sidata.itype, sidata.jtype);
-      SlakingBond::BondParams wet;
-      const double theta = softening ? soften(t, sidata.i, sidata.j, hist, wet) : 0.;
-      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
-      SlakingBond::BondKinematics k;
-      k.overlap = sidata.deltan;
-      k.vn = sidata.vn;
-      k.vt[0] = sidata.vtr1; k.vt[1] = sidata.vtr2; k.vt[2] = sidata.vtr3;
-      k.en[0] = sidata.en[0]; k.en[1] = sidata.en[1]; k.en[2] = sidata.en[2];
-      k.gamma_n = sidata.gamman;
-      k.gamma_t = sidata.gammat;
-      k.dt = update_history ? update->dt : 0.;
-      const SlakingBond::BondMemory m = memory(hist, shear);
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, m, k);
-      if (!update_history || radii_can_change) check_reach(sidata, hist, t, 0.);
-
-      // a gap bond is stress-free at its reference: add the pre-load difference
-      const double fn_reference = -t.bond.kn*m.ref_overlap;
-      sidata.Fn += fn_reference;
-      if (r.state != SlakingBond::BOND_INTACT) {
-        // a shear break in compression (a tension break needs a gap): Fn
-        // stays, and the stock spring (these slots) goes on from the capped
-        // one; stock tangential history adds this step's increment next
-        if (update_history) {
-          for (int c = 0; c < 3; c++) shear[c] = r.shear[c] - k.vt[c]*update->dt;
-          record_break(sidata, hist, r.state, theta);
-        }
-        const double no_shear[3] = { 0., 0., 0. };
-        apply<DIM>(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
-        return;
-      }
-      if (sidata.computeflag) check_step(sidata, -k.overlap, k.vn);
-      if (update_history)
-        for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
-      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
-      if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-      apply<DIM>(sidata.en, fn_reference, r.ft, sidata.cri, sidata.crj, i_forces, j_forces);
-    }
-
-    // an intact bond at a gap, or an unbonded pair while form_bonds runs:
-    // the bond is the only force, normal and tangential, elastic and viscous
+    void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces);
     template<int DIM>
     __attribute__((noinline))
-    void bonded_close(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
-    {
-      double * const hist = &scdata.contact_history[history_offset];
-      double * const shear = &scdata.contact_history[shear_offset];
-      const double r_dist = std::sqrt(scdata.rsq);
-      const double overlap = scdata.radsum - r_dist;
-
-      if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) {
-        if (-overlap > gap_tolerance) return;
-        form_bond(scdata, hist, overlap);
-      }
-
-      const bool update_history = scdata.computeflag && scdata.shearupdate;
-      const int i = scdata.i, j = scdata.j;
-      const TypePair &t = type_pair(scdata.itype, scdata.jtype);
-      SlakingBond::BondParams wet;
-      const double theta = softening ? soften(t, i, j, hist, wet) : 0.;
-      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
-      SlakingBond::BondKinematics k;
-      k.overlap = overlap;
-      const double rinv = 1./r_dist;
-      for (int c = 0; c < DIM; c++) k.en[c] = scdata.delta[c]*rinv;
-
-      // relative velocity at the contact point (midpoint of the gap), as the
-      // surface model computes it for overlapping pairs
-      const double * const vi = atom->v[i];
-      const double * const vj = atom->v[j];
-      const double * const wi = atom->omega[i];
-      const double * const wj = atom->omega[j];
-      const double cri = scdata.radi - 0.5*overlap;
-      const double crj = scdata.radj - 0.5*overlap;
-      const double * const d = scdata.delta;
-      if (DIM == 2) {
-        // z of the normal and of v, x and y of omega are zero: the 3D lines below
-        // without their zero terms (0 - a*b is -(a*b) exactly)
-        k.en[2] = 0.;
-        const double vr[2] = { vi[0]-vj[0], vi[1]-vj[1] };
-        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1];
-        const double wr_z = (cri*wi[2] + crj*wj[2])*rinv;
-        k.vt[0] = vr[0] - k.vn*k.en[0] + d[1]*wr_z;
-        k.vt[1] = vr[1] - k.vn*k.en[1] - d[0]*wr_z;
-        k.vt[2] = 0.;
-      } else {
-        const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
-        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
-        double wr[3];
-        for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
-        k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
-        k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
-        k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
-      }
-
-      // viscous damping as the normal and tangential models apply it in contact
-      const double mi = atom->rmass[i], mj = atom->rmass[j];
-      const double damping_mass = absolute_damping ? 1. : mi*mj/(mi + mj);
-      k.gamma_n = damping_mass*t.gamma_n;
-      k.gamma_t = damping_mass*t.gamma_t;
-      k.dt = update_history ? update->dt : 0.;
-
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
-      if (!update_history || radii_can_change) check_reach(scdata, hist, t, -overlap);
-      if (r.state != SlakingBond::BOND_INTACT) {
-        // any break at a gap: no force from now on
-        if (update_history) {
-          record_break(scdata, hist, r.state, theta);
-          shear[0] = shear[1] = shear[2] = 0.;
-          if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
-        }
-        return;
-      }
-      if (scdata.computeflag) check_step(scdata, -overlap, k.vn);
-      if (update_history)
-        for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
-      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
-
-      apply<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft, cri, crj, i_forces, j_forces);
-      scdata.has_force_update = true;
-      if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
-    }
+    void bonded_close(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces);
 
     ContactModelBase *cmb;
     int history_offset;  // first of this model's slots (slaking_layout.h)
@@ -422,6 +305,7 @@ namespace ContactModels {
     FixPropertyAtom *fix_theta;        // fix moisture's water content, NULL without it
     FixPropertyAtom *fix_water_phase;  // its per-particle phase, when no swell/shrink fix
     bool softening;                    // fix moisture and wet strengths: the envelope softens
+    BondWidthRolling rolling;          // active with rolling_friction bond/width: rolls intact bonds
 
     // What a bond of a type pair needs each step, gathered at each run's init
     // from the properties: one look-up per bond instead of one per property.
@@ -520,6 +404,18 @@ namespace ContactModels {
             - events[i][SlakingBond::EVENT_BROKEN_TENSION] - events[i][SlakingBond::EVENT_BROKEN_SHEAR];
       MPI_Allreduce(&formed_minus_broken, &total, 1, MPI_DOUBLE, MPI_SUM, world);
       return total > 0.5;
+    }
+
+    // The rolling resistance of an intact bond (rolling_friction bond/width),
+    // its capacity from the bond's elastic normal force and tensile capacity.
+    // Inlined into the bond's step: a call here costs as much as the rolling.
+    inline __attribute__((always_inline))
+    void roll(SurfacesCloseData & d, const double *en, double fn_elastic, const double *hist,
+              const double *wi, const double *wj, ForceData & i_forces, ForceData & j_forces) const
+    {
+      const double fn_eff = SlakingRolling::effective_normal_force(
+          fn_elastic, true, hist[SlakingBond::SLOT_TENSILE_CAPACITY]);
+      rolling.step<false>(d, en, fn_eff, wi, wj, i_forces, j_forces);
     }
 
     static SlakingBond::BondMemory memory(const double *hist, const double *shear)

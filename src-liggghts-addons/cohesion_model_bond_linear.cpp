@@ -1,0 +1,166 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    cohesion bond/linear's step on a bonded pair (cohesion_model_bond_linear.h
+    declares the class). In a unit of its own: in the pair styles' unit its
+    code made GCC compile stock's shared NormalModel<1>::surfacesIntersect
+    with a stack frame (four more instructions per contact for every
+    contact law in the binary).
+------------------------------------------------------------------------- */
+
+#include "contact_models.h"
+#include "cohesion_model_bond_linear.h"
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+// The normal model has applied kn*overlap - gamman*vn with this pair's
+// sidata.gammat-style damping: the bond adds its reference pre-load, its
+// shear spring and the tangential damping. DIM 2: a planar pair (see planar).
+template<int DIM>
+void CohesionModel<COHESION_BOND_LINEAR>::bonded_intersect(SurfacesIntersectData & sidata,
+                                                          ForceData & i_forces, ForceData & j_forces)
+{
+  double * const hist = &sidata.contact_history[history_offset];
+  double * const shear = &sidata.contact_history[shear_offset];
+  const bool update_history = sidata.computeflag && sidata.shearupdate;
+  if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) form_bond(sidata, hist, 0.);
+
+  const TypePair &t = type_pair(sidata.itype, sidata.jtype);
+  SlakingBond::BondParams wet;
+  const double theta = softening ? soften(t, sidata.i, sidata.j, hist, wet) : 0.;
+  const SlakingBond::BondParams &bond = softening ? wet : t.bond;
+  SlakingBond::BondKinematics k;
+  k.overlap = sidata.deltan;
+  k.vn = sidata.vn;
+  k.vt[0] = sidata.vtr1; k.vt[1] = sidata.vtr2; k.vt[2] = sidata.vtr3;
+  k.en[0] = sidata.en[0]; k.en[1] = sidata.en[1]; k.en[2] = sidata.en[2];
+  k.gamma_n = sidata.gamman;
+  k.gamma_t = sidata.gammat;
+  k.dt = update_history ? update->dt : 0.;
+  const SlakingBond::BondMemory m = memory(hist, shear);
+  const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, m, k);
+  if (!update_history || radii_can_change) check_reach(sidata, hist, t, 0.);
+
+  // a gap bond is stress-free at its reference: add the pre-load difference
+  const double fn_reference = -t.bond.kn*m.ref_overlap;
+  sidata.Fn += fn_reference;
+  if (r.state != SlakingBond::BOND_INTACT) {
+    // a shear break in compression (a tension break needs a gap): Fn
+    // stays, and the stock spring (these slots) goes on from the capped
+    // one; stock tangential history adds this step's increment next
+    if (update_history) {
+      for (int c = 0; c < 3; c++) shear[c] = r.shear[c] - k.vt[c]*update->dt;
+      record_break(sidata, hist, r.state, theta);
+    }
+    const double no_shear[3] = { 0., 0., 0. };
+    apply<DIM>(sidata.en, fn_reference, no_shear, sidata.cri, sidata.crj, i_forces, j_forces);
+    return;
+  }
+  if (sidata.computeflag) check_step(sidata, -k.overlap, k.vn);
+  if (update_history)
+    for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
+  hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
+  if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
+  apply<DIM>(sidata.en, fn_reference, r.ft, sidata.cri, sidata.crj, i_forces, j_forces);
+  if (rolling.active())
+    roll(sidata, sidata.en, r.fn_elastic, hist, sidata.omega_i, sidata.omega_j, i_forces, j_forces);
+}
+
+// an intact bond at a gap, or an unbonded pair while form_bonds runs:
+// the bond is the only force, normal and tangential, elastic and viscous
+template<int DIM>
+void CohesionModel<COHESION_BOND_LINEAR>::bonded_close(SurfacesCloseData & scdata,
+                                                      ForceData & i_forces, ForceData & j_forces)
+{
+  double * const hist = &scdata.contact_history[history_offset];
+  double * const shear = &scdata.contact_history[shear_offset];
+  const double r_dist = std::sqrt(scdata.rsq);
+  const double overlap = scdata.radsum - r_dist;
+
+  if (hist[SlakingBond::SLOT_STATE] == SlakingBond::BOND_NONE) {
+    if (-overlap > gap_tolerance) return;
+    form_bond(scdata, hist, overlap);
+  }
+
+  const bool update_history = scdata.computeflag && scdata.shearupdate;
+  const int i = scdata.i, j = scdata.j;
+  const TypePair &t = type_pair(scdata.itype, scdata.jtype);
+  SlakingBond::BondParams wet;
+  const double theta = softening ? soften(t, i, j, hist, wet) : 0.;
+  const SlakingBond::BondParams &bond = softening ? wet : t.bond;
+  SlakingBond::BondKinematics k;
+  k.overlap = overlap;
+  const double rinv = 1./r_dist;
+  for (int c = 0; c < DIM; c++) k.en[c] = scdata.delta[c]*rinv;
+
+  // relative velocity at the contact point (midpoint of the gap), as the
+  // surface model computes it for overlapping pairs
+  const double * const vi = atom->v[i];
+  const double * const vj = atom->v[j];
+  const double * const wi = atom->omega[i];
+  const double * const wj = atom->omega[j];
+  const double cri = scdata.radi - 0.5*overlap;
+  const double crj = scdata.radj - 0.5*overlap;
+  const double * const d = scdata.delta;
+  if (DIM == 2) {
+    // z of the normal and of v, x and y of omega are zero: the 3D lines below
+    // without their zero terms (0 - a*b is -(a*b) exactly)
+    k.en[2] = 0.;
+    const double vr[2] = { vi[0]-vj[0], vi[1]-vj[1] };
+    k.vn = vr[0]*k.en[0] + vr[1]*k.en[1];
+    const double wr_z = (cri*wi[2] + crj*wj[2])*rinv;
+    k.vt[0] = vr[0] - k.vn*k.en[0] + d[1]*wr_z;
+    k.vt[1] = vr[1] - k.vn*k.en[1] - d[0]*wr_z;
+    k.vt[2] = 0.;
+  } else {
+    const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
+    k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
+    double wr[3];
+    for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
+    k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
+    k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
+    k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
+  }
+
+  // viscous damping as the normal and tangential models apply it in contact
+  const double mi = atom->rmass[i], mj = atom->rmass[j];
+  const double damping_mass = absolute_damping ? 1. : mi*mj/(mi + mj);
+  k.gamma_n = damping_mass*t.gamma_n;
+  k.gamma_t = damping_mass*t.gamma_t;
+  k.dt = update_history ? update->dt : 0.;
+
+  const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
+  if (!update_history || radii_can_change) check_reach(scdata, hist, t, -overlap);
+  if (r.state != SlakingBond::BOND_INTACT) {
+    // any break at a gap: no force from now on
+    if (update_history) {
+      record_break(scdata, hist, r.state, theta);
+      shear[0] = shear[1] = shear[2] = 0.;
+      if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
+    }
+    return;
+  }
+  if (scdata.computeflag) check_step(scdata, -overlap, k.vn);
+  if (update_history)
+    for (int c = 0; c < 3; c++) shear[c] = r.shear[c];
+  hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
+
+  apply<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft, cri, crj, i_forces, j_forces);
+  if (rolling.active()) roll(scdata, k.en, r.fn_elastic, hist, wi, wj, i_forces, j_forces);
+  scdata.has_force_update = true;
+  if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
+}
+
+template void CohesionModel<COHESION_BOND_LINEAR>::bonded_intersect<2>(
+    SurfacesIntersectData &, ForceData &, ForceData &);
+template void CohesionModel<COHESION_BOND_LINEAR>::bonded_intersect<3>(
+    SurfacesIntersectData &, ForceData &, ForceData &);
+template void CohesionModel<COHESION_BOND_LINEAR>::bonded_close<2>(
+    SurfacesCloseData &, ForceData &, ForceData &);
+template void CohesionModel<COHESION_BOND_LINEAR>::bonded_close<3>(
+    SurfacesCloseData &, ForceData &, ForceData &);
+
+}
+}

@@ -1,0 +1,179 @@
+/* ----------------------------------------------------------------------
+    Slaking DEM add-ons for LIGGGHTS 3.8.0, distributed under the terms of
+    the GNU Public License, version 2 or later.
+
+    The rolling resistance of rolling_friction bond/width as one object:
+    its per-type-pair parameters, read from the property registry, and its
+    step on a contact (rolling_resistance_kernel.h does the physics). Two
+    models own one each and share this code: the rolling model, for
+    unbonded contacts and walls, and cohesion bond/linear, which rolls its
+    intact bonds inside its own step, where the pair's data are at hand
+    (a second pass over them in the rolling model cost 2 % of a 3D step).
+------------------------------------------------------------------------- */
+
+#ifndef ROLLING_BOND_WIDTH_STEP_H_
+#define ROLLING_BOND_WIDTH_STEP_H_
+
+#include "contact_models.h"
+#include <cstdio>
+#include <vector>
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "global_properties.h"
+#include "modify.h"
+#include "pointers.h"
+#include "update.h"
+#include "rolling_resistance_kernel.h"
+
+namespace MODEL_PARAMS
+{
+  inline static MatrixProperty* createRollingWidthRatio(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingWidthRatio", caller); }
+
+  inline static MatrixProperty* createRollingStiffnessOverride(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingStiffnessOverride", caller); }
+
+  inline static MatrixProperty* createRollingDamping(PropertyRegistry & registry, const char * caller, bool)
+  { return createPerTypePairProperty(registry, "rollingViscousDamping", caller); }
+}
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+  class BondWidthRolling : protected Pointers {
+  public:
+    BondWidthRolling(LAMMPS * lmp) :
+      Pointers(lmp), moment_offset(-1), planar(false),
+      width_ratio(NULL), k_n(NULL), stiffness_override(NULL), damping(NULL), ntypes_1(0)
+    {}
+
+    // the first of the rolling model's three moment slots; -1: no rolling
+    void set_moment_offset(int offset) { moment_offset = offset; }
+    bool active() const { return moment_offset >= 0; }
+
+    // Reads the parameters at each run's init; errors name the style.
+    void connect(PropertyRegistry & registry)
+    {
+      registry.registerProperty("rollingWidthRatio", &MODEL_PARAMS::createRollingWidthRatio);
+      registry.registerProperty("k_n", &MODEL_PARAMS::createKn);
+      registry.connect("rollingWidthRatio", width_ratio, "rolling_friction bond/width");
+      registry.connect("k_n", k_n, "rolling_friction bond/width");
+      const int ntypes = atom->ntypes;
+      check_matrix("rollingWidthRatio", width_ratio, ntypes, false, "");
+
+      stiffness_override = NULL;
+      if (modify->find_fix_property("rollingStiffnessOverride", "property/global", "peratomtypepair",
+                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
+        registry.registerProperty("rollingStiffnessOverride", &MODEL_PARAMS::createRollingStiffnessOverride);
+        registry.connect("rollingStiffnessOverride", stiffness_override, "rolling_friction bond/width");
+        check_matrix("rollingStiffnessOverride", stiffness_override, ntypes, true, " N*m/rad");
+      }
+      damping = NULL;
+      if (modify->find_fix_property("rollingViscousDamping", "property/global", "peratomtypepair",
+                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
+        registry.registerProperty("rollingViscousDamping", &MODEL_PARAMS::createRollingDamping);
+        registry.connect("rollingViscousDamping", damping, "rolling_friction bond/width");
+        check_matrix("rollingViscousDamping", damping, ntypes, false, " N*m*s/rad");
+      }
+
+      ntypes_1 = ntypes + 1;
+      type_pairs.assign(ntypes_1*ntypes_1, TypePair());
+      for (int a = 1; a <= ntypes; a++)
+        for (int b = 1; b <= ntypes; b++) {
+          TypePair &t = type_pairs[a*ntypes_1 + b];
+          t.width_ratio = width_ratio[a][b];
+          t.kn = k_n[a][b]/force->nktv2p;
+          t.stiffness_override = stiffness_override ? stiffness_override[a][b] : 0.;
+          t.damping = damping ? damping[a][b] : 0.;
+        }
+      planar = domain->dimension == 2;
+    }
+
+    // One step on a contact. WALL: a wall contact (Dbar = Di, the wall's
+    // area ratio, no partner), a template argument so that the pair loop's
+    // code has no wall tests; wj is NULL then. en: the unit normal; fn_eff
+    // >= 0 (effective_normal_force).
+    template<bool WALL>
+    inline __attribute__((always_inline))
+    void step(SurfacesCloseData & d, const double *en, double fn_eff, const double *wi,
+              const double *wj, ForceData & i_forces, ForceData & j_forces) const
+    {
+      const TypePair &t = type_pairs[d.itype*ntypes_1 + d.jtype];
+      const double dbar = SlakingRolling::mean_diameter(2.*d.radi, 2.*d.radj, WALL);
+      const double w = SlakingRolling::virtual_width(t.width_ratio, dbar);
+      const double k_roll = t.stiffness_override > 0. ? t.stiffness_override
+                          : SlakingRolling::default_rolling_stiffness(t.kn, w, planar ? 2 : 3);
+      // moment_limit() without its clamp: fn_eff is never negative
+      const double limit = 0.5*w*fn_eff;
+
+      // no increment in passes that may not change state (setup, compute
+      // pair/gran/local): they reproduce the moment of the last step
+      const bool update_history = d.computeflag && d.shearupdate;
+      const double dt = update_history ? update->dt : 0.;
+      double * const moment = &d.contact_history[moment_offset];
+
+      if (planar) {
+        const double rate = WALL ? wi[2] : wi[2] - wj[2];
+        const SlakingRolling::PlanarRollingStep s = SlakingRolling::rolling_step_planar(
+            moment[2], rate, dt, k_roll, limit, t.damping);
+        if (update_history) moment[2] = s.moment;
+        if (WALL) {
+          i_forces.delta_torque[2] -= s.total*d.area_ratio;
+        } else {
+          i_forces.delta_torque[2] -= s.total;
+          j_forces.delta_torque[2] += s.total;
+        }
+        return;
+      }
+      const double rate[3] = { WALL ? wi[0] : wi[0] - wj[0], WALL ? wi[1] : wi[1] - wj[1],
+                               WALL ? wi[2] : wi[2] - wj[2] };
+      const SlakingRolling::RollingStep s = SlakingRolling::rolling_step(
+          moment, en, rate, dt, k_roll, limit, t.damping);
+      if (update_history)
+        for (int k = 0; k < 3; k++) moment[k] = s.moment[k];
+      for (int k = 0; k < 3; k++) {
+        if (WALL) {
+          i_forces.delta_torque[k] -= s.total[k]*d.area_ratio;
+        } else {
+          i_forces.delta_torque[k] -= s.total[k];
+          j_forces.delta_torque[k] += s.total[k];
+        }
+      }
+    }
+
+  private:
+    int moment_offset;
+    bool planar;  // dimension 2: the moment has its z component alone
+    // the registry's properties (it updates these pointers); read into type_pairs
+    double **width_ratio, **k_n, **stiffness_override, **damping;
+
+    // A type pair's rolling parameters, gathered at each run's init.
+    struct TypePair {
+      double width_ratio;         // b
+      double kn;                  // N/m, for the default rolling stiffness
+      double stiffness_override;  // N*m/rad; 0: the default kn*w^2/12 (2D) or /16 (3D)
+      double damping;             // N*m*s/rad
+    };
+    std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
+    int ntypes_1;
+
+    void check_matrix(const char *name, double **m, int ntypes, bool strictly_positive, const char *unit)
+    {
+      for (int a = 1; a <= ntypes; a++)
+        for (int b = 1; b <= ntypes; b++) {
+          const double v = m[a][b];
+          if (strictly_positive ? v > 0. : v >= 0.) continue;
+          char msg[256];
+          snprintf(msg, sizeof(msg), "rolling_friction bond/width: %s = %g%s for atom types %d %d, "
+                   "but it must be %s 0", name, v, unit, a, b, strictly_positive ? ">" : ">=");
+          error->all(FLERR, msg);
+        }
+    }
+  };
+
+}
+}
+
+#endif // ROLLING_BOND_WIDTH_STEP_H_
