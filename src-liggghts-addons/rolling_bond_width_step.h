@@ -8,7 +8,8 @@
     models own one each and share this code: the rolling model, for
     unbonded contacts and walls, and cohesion bond/linear, which rolls its
     intact bonds inside its own step, where the pair's data are at hand
-    (a second pass over them in the rolling model cost 2 % of a 3D step).
+    (a second pass over them in the rolling model cost 2.6 % of the
+    instructions of a bonded 3D step).
 ------------------------------------------------------------------------- */
 
 #ifndef ROLLING_BOND_WIDTH_STEP_H_
