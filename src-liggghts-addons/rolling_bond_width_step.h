@@ -64,20 +64,10 @@ namespace ContactModels {
       const int ntypes = atom->ntypes;
       check_matrix("rollingWidthRatio", width_ratio, ntypes, false, "");
 
-      stiffness_override = NULL;
-      if (modify->find_fix_property("rollingStiffnessOverride", "property/global", "peratomtypepair",
-                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
-        registry.registerProperty("rollingStiffnessOverride", &MODEL_PARAMS::createRollingStiffnessOverride);
-        registry.connect("rollingStiffnessOverride", stiffness_override, "rolling_friction bond/width");
-        check_matrix("rollingStiffnessOverride", stiffness_override, ntypes, true, " N*m/rad");
-      }
-      damping = NULL;
-      if (modify->find_fix_property("rollingViscousDamping", "property/global", "peratomtypepair",
-                                    ntypes, ntypes, "rolling_friction bond/width", false)) {
-        registry.registerProperty("rollingViscousDamping", &MODEL_PARAMS::createRollingDamping);
-        registry.connect("rollingViscousDamping", damping, "rolling_friction bond/width");
-        check_matrix("rollingViscousDamping", damping, ntypes, false, " N*m*s/rad");
-      }
+      connect_optional(registry, "rollingStiffnessOverride", &MODEL_PARAMS::createRollingStiffnessOverride,
+                       stiffness_override, true, " N*m/rad");
+      connect_optional(registry, "rollingViscousDamping", &MODEL_PARAMS::createRollingDamping,
+                       damping, false, " N*m*s/rad");
 
       ntypes_1 = ntypes + 1;
       type_pairs.assign(ntypes_1*ntypes_1, TypePair());
@@ -159,6 +149,22 @@ namespace ContactModels {
     };
     std::vector<TypePair> type_pairs;  // (ntypes+1)^2, index itype*(ntypes+1) + jtype
     int ntypes_1;
+
+    // An optional property: NULL (its default) unless the script defines it.
+    // m must be a member: the registry keeps its address.
+    void connect_optional(PropertyRegistry & registry, const char *name,
+                          MatrixPropertyCreator create,
+                          double **&m, bool strictly_positive, const char *unit)
+    {
+      m = NULL;
+      const int ntypes = atom->ntypes;
+      if (!modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes, ntypes,
+                                     "rolling_friction bond/width", false))
+        return;
+      registry.registerProperty(name, create);
+      registry.connect(name, m, "rolling_friction bond/width");
+      check_matrix(name, m, ntypes, strictly_positive, unit);
+    }
 
     void check_matrix(const char *name, double **m, int ntypes, bool strictly_positive, const char *unit)
     {
