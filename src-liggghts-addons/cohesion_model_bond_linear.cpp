@@ -3,10 +3,8 @@
     the GNU Public License, version 2 or later.
 
     cohesion bond/linear's step on a bonded pair (cohesion_model_bond_linear.h
-    declares the class). In a unit of its own: in the pair styles' unit its
-    code made GCC compile stock's shared NormalModel<1>::surfacesIntersect
-    with a stack frame (four more instructions per contact for every
-    contact law in the binary).
+    declares the class). In a unit of its own, so that an edit here rebuilds
+    this file alone, not lammps.cpp, the unit of every contact law.
 ------------------------------------------------------------------------- */
 
 #include "contact_models.h"

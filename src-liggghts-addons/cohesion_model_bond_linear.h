@@ -275,9 +275,8 @@ namespace ContactModels {
     }
 
   private:
-    // The bond's step on a touching pair and on a pair at a gap, in
-    // cohesion_model_bond_linear.cpp: compiled in their own unit, they leave
-    // GCC's inlining in the pair styles' unit (stock's normal model) as it is.
+    // The bond's step on a touching pair and on a pair at a gap, defined in
+    // cohesion_model_bond_linear.cpp (not inlined: one call per bond).
     template<int DIM>
     __attribute__((noinline))
     void bonded_intersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces);
