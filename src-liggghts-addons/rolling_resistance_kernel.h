@@ -119,7 +119,7 @@ struct PlanarRollingStep {
 
 inline __attribute__((always_inline))
 PlanarRollingStep rolling_step_planar(double moment_old, double rolling_rate, double dt,
-                                             double k_roll, double limit, double damping)
+                                      double k_roll, double limit, double damping)
 {
   PlanarRollingStep s;
   s.moment = moment_old + k_roll*dt*rolling_rate;
