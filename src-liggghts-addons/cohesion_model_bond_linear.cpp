@@ -90,12 +90,11 @@ void CohesionModel<COHESION_BOND_LINEAR>::bonded_close(SurfacesCloseData & scdat
   const double theta = softening ? soften(t, i, j, hist, wet) : 0.;
   const SlakingBond::BondParams &bond = softening ? wet : t.bond;
   SlakingBond::BondKinematics k;
-  k.overlap = overlap;
   const double * const wi = atom->omega[i];
   const double * const wj = atom->omega[j];
   double cri, crj;
-  gap_kinematics<DIM>(scdata.delta, r_dist, overlap, scdata.radi, scdata.radj, atom->v[i],
-                      atom->v[j], wi, wj, k, cri, crj);
+  SlakingBond::pair_kinematics<DIM>(scdata.delta, r_dist, overlap, scdata.radi, scdata.radj,
+                                    atom->v[i], atom->v[j], wi, wj, k, cri, crj);
 
   // viscous damping as the normal and tangential models apply it in contact
   const double mi = atom->rmass[i], mj = atom->rmass[j];

@@ -58,6 +58,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "neighbor.h"
 #include "pair_gran.h"
 #include "update.h"
+#include "bond_pair_kernel.h"
 #include "bond_step_kernel.h"
 #include "bond_linear_formation.h"
 #include "moisture_kernel.h"
@@ -392,10 +393,9 @@ namespace ContactModels {
       if (softening) soften(t, c.i, c.j, hist, wet);
       const SlakingBond::BondParams &bond = softening ? wet : t.bond;
       SlakingBond::BondKinematics k;
-      k.overlap = overlap;
       double cri, crj;
-      gap_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj, c.omega_i, c.omega_j,
-                          k, cri, crj);
+      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
+                                        c.omega_i, c.omega_j, k, cri, crj);
       const double damping_mass = absolute_damping ? 1. : SlakingDEM::reduced_mass(mi, mj);
       k.gamma_n = damping_mass*t.gamma_n;
       k.gamma_t = damping_mass*t.gamma_t;
@@ -422,41 +422,67 @@ namespace ContactModels {
       return true;
     }
 
-  private:
-    // A bond at a gap: its unit normal and the relative velocity at the
-    // contact point (the midpoint of the gap), as the surface model computes
-    // it for overlapping pairs; cri, crj the contact point from each centre.
-    template<int DIM>
-    static inline __attribute__((always_inline))
-    void gap_kinematics(const double *d, double r_dist, double overlap, double radi, double radj,
-                        const double *vi, const double *vj, const double *wi, const double *wj,
-                        SlakingBond::BondKinematics & k, double & cri, double & crj)
+    // pair_loop bonded's path for an intact bond, in contact or at a gap: the
+    // bond's whole step on the pure kernels (bond_pair_kernel.h), as the bond
+    // law defines it, in one arithmetic for both: the normal force is
+    // kn*(overlap - ref_overlap) - gamma_n*vn, the shear force the spring's
+    // and its damping, and the rolling moment's torque is folded into
+    // out's torques. Not bit for bit the models' path, which adds Hooke's
+    // kn*overlap and the bond's -kn*ref_overlap apart (pair_loop bitwise is).
+    // meff: the pair's m* (the caller's plain per-atom masses). Returns
+    // false as intact_contact_step does, having written nothing; true: the
+    // step's forces are in out, the history updated.
+    template<int DIM, bool ROLLS>
+    inline __attribute__((always_inline))
+    bool intact_bond_step(const IntactPair & c, const double *delta, double rsq,
+                          const double *vi, const double *vj, double meff,
+                          SlakingBond::PairForces & out)
     {
-      const double rinv = 1./r_dist;
-      for (int c = 0; c < DIM; c++) k.en[c] = d[c]*rinv;
-      cri = radi - 0.5*overlap;
-      crj = radj - 0.5*overlap;
-      if (DIM == 2) {
-        // z of the normal and of v, x and y of omega are zero: the 3D lines below
-        // without their zero terms (0 - a*b is -(a*b) exactly)
-        k.en[2] = 0.;
-        const double vr[2] = { vi[0]-vj[0], vi[1]-vj[1] };
-        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1];
-        const double wr_z = (cri*wi[2] + crj*wj[2])*rinv;
-        k.vt[0] = vr[0] - k.vn*k.en[0] + d[1]*wr_z;
-        k.vt[1] = vr[1] - k.vn*k.en[1] - d[0]*wr_z;
-        k.vt[2] = 0.;
-      } else {
-        const double vr[3] = { vi[0]-vj[0], vi[1]-vj[1], vi[2]-vj[2] };
-        k.vn = vr[0]*k.en[0] + vr[1]*k.en[1] + vr[2]*k.en[2];
-        double wr[3];
-        for (int c = 0; c < 3; c++) wr[c] = (cri*wi[c] + crj*wj[c])*rinv;
-        k.vt[0] = vr[0] - k.vn*k.en[0] - (d[2]*wr[1] - d[1]*wr[2]);
-        k.vt[1] = vr[1] - k.vn*k.en[1] - (d[0]*wr[2] - d[2]*wr[0]);
-        k.vt[2] = vr[2] - k.vn*k.en[2] - (d[1]*wr[0] - d[0]*wr[1]);
+      double * const hist = &c.history[history_offset];
+      double * const shear = &c.history[shear_offset];
+      const double r_dist = std::sqrt(rsq);
+      const double overlap = c.radsum - r_dist;
+      const TypePair &t = type_pairs[c.type_pair];
+      SlakingBond::BondParams wet;
+      if (softening) soften(t, c.i, c.j, hist, wet);
+      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
+      SlakingBond::BondKinematics k;
+      double cri, crj;
+      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
+                                        c.omega_i, c.omega_j, k, cri, crj);
+      const double damping_mass = absolute_damping ? 1. : meff;
+      k.gamma_n = damping_mass*t.gamma_n;
+      k.gamma_t = damping_mass*t.gamma_t;
+      k.dt = intact_dt;
+
+      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
+      if (reach_checked_each_step && !within_reach(hist, t, c.radsum, overlap < 0. ? -overlap : 0.))
+        return false;
+      if (r.state != SlakingBond::BOND_INTACT) return false;
+      if (c.computeflag && !within_reach_next_step(c.radsum, -overlap, k.vn, step_dt))
+        return false;
+      if (c.update_history)
+        for (int d = 0; d < 3; d++) shear[d] = r.shear[d];
+      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
+
+      out = SlakingBond::pair_forces<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
+                                          r.ft[2], cri, crj);
+      if (ROLLS) {
+        const double fn_eff = SlakingRolling::effective_normal_force(
+            r.fn_elastic, true, hist[SlakingBond::SLOT_TENSILE_CAPACITY]);
+        double moment[3];
+        rolling.moment_step<false, DIM>(c.type_pair, c.radi, c.radj, c.update_history,
+                                        intact_dt, c.history, k.en, fn_eff, c.omega_i,
+                                        c.omega_j, moment);
+        for (int d = DIM == 2 ? 2 : 0; d < 3; d++) {
+          out.torque_i[d] -= moment[d];
+          out.torque_j[d] += moment[d];
+        }
       }
+      return true;
     }
 
+  private:
     // The bond's step on a touching pair and on a pair at a gap, defined in
     // cohesion_model_bond_linear.cpp (not inlined: one call per bond).
     template<int DIM>
@@ -767,39 +793,24 @@ namespace ContactModels {
       error->one(FLERR, msg);
     }
 
-    // fn along the normal (no lever arm), ft in the tangent plane: it makes
-    // the torques, about the contact point (cri, crj from the centres).
-    // DIM 2: forces in the plane, torque about z only (ftz unused).
+    // The bond's force and torques (bond_pair_kernel.h) added to the pair's.
     // ft as scalars: the bond step's result then stays in registers.
     template<int DIM>
-    static void apply(const double *normal, double fn, double ftx, double fty, double ftz,
-                      double cri, double crj, ForceData & i_forces, ForceData & j_forces)
+    static inline __attribute__((always_inline))
+    void apply(const double *normal, double fn, double ftx, double fty, double ftz,
+               double cri, double crj, ForceData & i_forces, ForceData & j_forces)
     {
-      if (DIM == 2) {
-        const double tor_z = normal[0]*fty - normal[1]*ftx;
-        const double f[2] = { fn*normal[0] + ftx, fn*normal[1] + fty };
-        for (int c = 0; c < 2; c++) {
-          i_forces.delta_F[c] += f[c];
-          j_forces.delta_F[c] -= f[c];
-        }
-        i_forces.delta_torque[2] -= cri*tor_z;
-        j_forces.delta_torque[2] -= crj*tor_z;
-        return;
+      const SlakingBond::PairForces p =
+          SlakingBond::pair_forces<DIM>(normal, fn, ftx, fty, ftz, cri, crj);
+      for (int c = 0; c < DIM; c++) {
+        i_forces.delta_F[c] += p.force[c];
+        j_forces.delta_F[c] -= p.force[c];
       }
-      // all values first, then the stores: the compiler cannot know that the
-      // force data do not overlap the inputs (saves its run-time overlap
-      // checks); scalars, so that nothing is spilled to the stack
-      const double ex = normal[0], ey = normal[1], ez = normal[2];
-      const double tor_x = ey*ftz - ez*fty, tor_y = ez*ftx - ex*ftz, tor_z = ex*fty - ey*ftx;
-      const double fx = fn*ex + ftx, fy = fn*ey + fty, fz = fn*ez + ftz;
-      i_forces.delta_F[0] += fx; i_forces.delta_F[1] += fy; i_forces.delta_F[2] += fz;
-      j_forces.delta_F[0] -= fx; j_forces.delta_F[1] -= fy; j_forces.delta_F[2] -= fz;
-      i_forces.delta_torque[0] -= cri*tor_x;
-      i_forces.delta_torque[1] -= cri*tor_y;
-      i_forces.delta_torque[2] -= cri*tor_z;
-      j_forces.delta_torque[0] -= crj*tor_x;
-      j_forces.delta_torque[1] -= crj*tor_y;
-      j_forces.delta_torque[2] -= crj*tor_z;
+      const int first_torque = DIM == 2 ? 2 : 0;  // planar: about z alone
+      for (int c = first_torque; c < 3; c++) {
+        i_forces.delta_torque[c] += p.torque_i[c];
+        j_forces.delta_torque[c] += p.torque_j[c];
+      }
     }
   };
 

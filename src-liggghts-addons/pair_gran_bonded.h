@@ -215,12 +215,15 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   // the lean paths index every model's type-pair table by one row, and the
   // rolling of an intact bond is known from ROLLING (set at each run's init)
   bool lean_tables;
+  // pair_loop bitwise: intact bonds in stock's arithmetic, not the bond kernels'
+  const bool bitwise;
 
   static const bool ROLLS = ROLLING != ROLLING_OFF;
 
 public:
-  BondedPairLoop(LAMMPS * lmp, PairGran * parent) :
-    Pointers(lmp), cmodel(lmp, parent), ntypes_1(0), bond_state_offset(-1), lean_tables(false) {}
+  BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise) :
+    Pointers(lmp), cmodel(lmp, parent), ntypes_1(0), bond_state_offset(-1), lean_tables(false),
+    bitwise(bitwise) {}
 
   int64_t hashcode() { return Style::HASHCODE; }
 
@@ -335,6 +338,9 @@ private:
                       cmodel.normalModel.plain() && lean_tables;
     // a pair apart that is not bonded then only has its flags and history reset
     const bool no_bond_forms = !(cmodel.cohesionModel.forms_bonds() && computeflag);
+    // intact bonds take the bond kernels' path (intact_bond_step), in contact
+    // and at a gap, unless stock's arithmetic is asked for
+    const bool kernel_bonds = lean && !bitwise && plain_masses;
 
     cmodel.beginPass(sidata, i_forces, j_forces);
     cmodel.cohesionModel.begin_intact_pass(update_history);
@@ -378,6 +384,29 @@ private:
         const int jtype = type[j];
         double * const line = lean ? &all_contact_hist[dnum*jj] : NULL;
         const bool intact = lean && line[bond_state_offset] == SlakingBond::BOND_INTACT;
+        if (intact && kernel_bonds) {
+          IntactPair c;
+          set_pair(c, i, j, itype_row + jtype, radi, radj, radsum, line,
+                   contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
+                   wi, omega[j]);
+          const double delta[3] = { delx, dely, delz };
+          const double mj_plain = rmass[j];
+          SlakingBond::PairForces bond;
+          if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS>(
+                  c, delta, rsq, vi, v[j], mi*mj_plain/(mi + mj_plain), bond)) {
+            // the flags the models set on an intact bond
+            if (c.flags)
+              *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
+                          (touching ? CONTACT_TANGENTIAL_MODEL : 0) |
+                          (ROLLS ? CONTACT_ROLLING_MODEL : 0);
+            if (computeflag) add_bond<DIM>(fi_sum, ti_sum, f[j], torque[j], j < j_added_below, bond);
+            if (tally)
+              pg->ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, bond.force[0], bond.force[1],
+                               bond.force[2], delx, dely, delz);
+            continue;
+          }
+          // a break or a failing check: the models' path below
+        }
         double r = 0., rinv = 0., mj = 0., meff = 0.;
         if (intact && !touching) {
           IntactPair c;
@@ -627,6 +656,21 @@ private:
     ti[2] += forces.delta_torque[2];
   }
 
+  // A bond kernel's forces (intact_bond_step): on i, and on j unless j's
+  // force is not added here. DIM 2: x, y of the force and z of the torques,
+  // as add.
+  template<int DIM>
+  static inline void add_bond(double * const fi, double * const ti, double * const fj,
+                              double * const tj, bool add_j, const SlakingBond::PairForces & b)
+  {
+    const int first_torque = DIM == 2 ? 2 : 0;
+    for (int c = 0; c < DIM; c++) fi[c] += b.force[c];
+    for (int c = first_torque; c < 3; c++) ti[c] += b.torque_i[c];
+    if (!add_j) return;
+    for (int c = 0; c < DIM; c++) fj[c] -= b.force[c];
+    for (int c = first_torque; c < 3; c++) tj[c] += b.torque_j[c];
+  }
+
   // What stock's loop does per pair that this one leaves out: a run that
   // needs it is stopped here, once per pass, never run without it.
   void require_supported(PairGran * pg)
@@ -639,7 +683,8 @@ private:
     else if (modify->n_fixes_style("insert/stream/predefined")) what = "fix insert/stream/predefined";
     else if (atom->shapetype_flag || !atom->sphere_flag) what = "non-spherical particles";
     if (!what) return;
-    const std::string msg = std::string("pair_style gran, pair_loop bonded: ") + what +
+    const std::string msg = std::string("pair_style gran, pair_loop ") +
+        (bitwise ? "bitwise: " : "bonded: ") + what +
         " is not supported by this loop; add 'pair_loop stock' to the pair_style";
     error->all(FLERR, msg.c_str());
   }
@@ -660,10 +705,12 @@ public:
     Pointers(lmp), parent(parent), path(NULL) {}
   ~PairGranBondedPath() { delete path; }
 
-  // pair_loop bonded|stock, taken out before the models' settings see the arguments
+  enum Loop { LOOP_BONDED, LOOP_BITWISE, LOOP_STOCK };
+
+  // pair_loop bonded|bitwise|stock, taken out before the models' settings see the arguments
   void settings(int nargs, char ** args, IContactHistorySetup * hsetup)
   {
-    bool stock = false;
+    Loop loop = LOOP_BONDED;
     int kept = 0;
     for (int a = 0; a < nargs; a++) {
       if (strcmp(args[a], "pair_loop") != 0) {
@@ -672,23 +719,25 @@ public:
       }
       if (a + 1 >= nargs)
         error->all(FLERR, "pair_style gran: keyword 'pair_loop' needs a value: 'bonded' "
-                   "(the default) or 'stock'");
+                   "(the default), 'bitwise' or 'stock'");
       const char * const value = args[++a];
-      if (strcmp(value, "stock") == 0) stock = true;
+      if (strcmp(value, "stock") == 0) loop = LOOP_STOCK;
+      else if (strcmp(value, "bitwise") == 0) loop = LOOP_BITWISE;
       else if (strcmp(value, "bonded") != 0) {
         const std::string msg = std::string("pair_style gran: pair_loop = '") + value +
-            "', but it must be 'bonded' (the default) or 'stock' (LIGGGHTS' own loop)";
+            "', but it must be 'bonded' (the default), 'bitwise' (the bonded loop in stock's "
+            "arithmetic) or 'stock' (LIGGGHTS' own loop)";
         error->all(FLERR, msg.c_str());
       }
     }
-    create(stock);
+    create(loop);
     path->settings(kept, args, hsetup);
   }
 
   // a restart names only the models: the default path
   void read_restart_settings(FILE * fp, int64_t hash)
   {
-    create(false);
+    create(LOOP_BONDED);
     path->read_restart_settings(fp, hash);
   }
 
@@ -703,13 +752,16 @@ public:
   { return path->contact_match(mtype, model); }
 
 private:
-  void create(bool stock)
+  void create(Loop loop)
   {
-    if (stock) path = new StockLoop(lmp, parent, Style::HASHCODE);
-    else path = new BondedPairLoop<ROLLING>(lmp, parent);
+    if (loop == LOOP_STOCK) path = new StockLoop(lmp, parent, Style::HASHCODE);
+    else path = new BondedPairLoop<ROLLING>(lmp, parent, loop == LOOP_BITWISE);
     if (comm->me != 0) return;
-    const char * const msg = stock ? "pair_style gran: pair_loop stock (LIGGGHTS' own pair loop)\n"
-                                   : "pair_style gran: pair_loop bonded (the bonded pair loop)\n";
+    const char * const msg =
+        loop == LOOP_STOCK ? "pair_style gran: pair_loop stock (LIGGGHTS' own pair loop)\n"
+      : loop == LOOP_BITWISE ? "pair_style gran: pair_loop bitwise (the bonded pair loop in "
+                               "stock's arithmetic)\n"
+      : "pair_style gran: pair_loop bonded (the bonded pair loop)\n";
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
   }

@@ -102,7 +102,7 @@ namespace ContactModels {
     }
 
     // The same step on the pair's values themselves (pair_loop bonded's
-    // intact-bond path keeps them in registers, and its pass constants):
+    // intact-bond paths keep them in registers, and its pass constants):
     // type_pair from type_pair_index(), dt the increment's time step (0 when
     // update_history is false), history the pair's line. DIM 2: a planar
     // pair of cohesion bond/linear (dimension 2 known); 0: planar decides.
@@ -111,6 +111,29 @@ namespace ContactModels {
     void step(int type_pair, double radi, double radj, bool update_history, double dt,
               double *history, double area_ratio, const double *en, double fn_eff,
               const double *wi, const double *wj, ForceData & i_forces, ForceData & j_forces) const
+    {
+      double total[3];
+      moment_step<WALL, DIM>(type_pair, radi, radj, update_history, dt, history, en, fn_eff,
+                             wi, wj, total);
+      const int first = DIM == 2 || planar ? 2 : 0;  // a planar moment: about z alone
+      for (int k = first; k < 3; k++) {
+        if (WALL) {
+          i_forces.delta_torque[k] -= total[k]*area_ratio;
+        } else {
+          i_forces.delta_torque[k] -= total[k];
+          j_forces.delta_torque[k] += total[k];
+        }
+      }
+    }
+
+    // The moment's step itself: total, the moment that j gets (i gets
+    // -total); its new spring moment stored in history when update_history.
+    // A planar moment has total[0] = total[1] = 0.
+    template<bool WALL, int DIM>
+    inline __attribute__((always_inline))
+    void moment_step(int type_pair, double radi, double radj, bool update_history, double dt,
+                     double *history, const double *en, double fn_eff, const double *wi,
+                     const double *wj, double *total) const
     {
       const TypePair &t = type_pairs[type_pair];
       const bool planar_moment = DIM == 2 || planar;
@@ -126,12 +149,8 @@ namespace ContactModels {
         const SlakingRolling::PlanarRollingStep s = SlakingRolling::rolling_step_planar(
             moment[2], rate, dt, k_roll, limit, t.damping);
         if (update_history) moment[2] = s.moment;
-        if (WALL) {
-          i_forces.delta_torque[2] -= s.total*area_ratio;
-        } else {
-          i_forces.delta_torque[2] -= s.total;
-          j_forces.delta_torque[2] += s.total;
-        }
+        total[0] = total[1] = 0.;
+        total[2] = s.total;
         return;
       }
       const double rate[3] = { WALL ? wi[0] : wi[0] - wj[0], WALL ? wi[1] : wi[1] - wj[1],
@@ -140,14 +159,7 @@ namespace ContactModels {
           moment, en, rate, dt, k_roll, limit, t.damping);
       if (update_history)
         for (int k = 0; k < 3; k++) moment[k] = s.moment[k];
-      for (int k = 0; k < 3; k++) {
-        if (WALL) {
-          i_forces.delta_torque[k] -= s.total[k]*area_ratio;
-        } else {
-          i_forces.delta_torque[k] -= s.total[k];
-          j_forces.delta_torque[k] += s.total[k];
-        }
-      }
+      for (int k = 0; k < 3; k++) total[k] = s.total[k];
     }
 
     // a type pair's row in the parameter table (the stride the lean path

@@ -97,10 +97,12 @@ def normal_and_shear(block):
 
 
 def lattice_script(nx=6, ny=6, nz=4, steps=300, restart_at=None, read_restart=None,
-                   drift=2.0, thermal=0.3, t_mu=2.0, c_mu=1.0, seed=4812):
-    """A periodic simple-cubic packing of slightly overlapping spheres, bonded, with a drift
-    along x (atoms migrate between ranks) and random velocities that break some bonds."""
-    a = D * 0.9999
+                   drift=2.0, thermal=0.3, t_mu=2.0, c_mu=1.0, seed=4812, spacing=0.9999,
+                   settings=""):
+    """A periodic simple-cubic packing of slightly overlapping spheres (spacing > 1: apart,
+    bonded across the gaps with settings' bond_gap_tolerance), bonded, with a drift along x
+    (atoms migrate between ranks) and random velocities that break some bonds."""
+    a = D * spacing
     Lx, Ly, Lz = nx * a, ny * a, nz * a
     if read_restart:
         setup = scene.header(processors="* 1 1") + f"""read_restart {read_restart}
@@ -120,7 +122,7 @@ neigh_modify delay 0
     # rebuild every 10 steps: history must survive rebuilds, atoms migrate
     setup += "neigh_modify every 10 check no\n"
     props = properties(t_mu=t_mu, c_mu=c_mu, gamman=0.0, gammat=0.0)
-    body = props + pair_style() + "timestep 1e-8\nfix integr all nve/sphere\n"
+    body = props + pair_style(settings=settings) + "timestep 1e-8\nfix integr all nve/sphere\n"
     if not read_restart:
         body += "form_bonds\n"
         # pseudo-random speeds ~thermal m/s from the positions: the same for the same

@@ -17,7 +17,8 @@ contestant, so that stock does the contact work its users' packings make it do:
       loaded and at rest for every contestant (a free block springs apart without bonds).
       YADE runs the same periodic block, Debian LAMMPS (/usr/bin/lmp) 'gran/hooke/history'
       the same block with the same springs (bench_pair_loop_profile.lammps_block).
-The bonded laws run on our bonded pair loop (the default) and on LIGGGHTS' own loop
+The bonded laws run on our bonded pair loop (the default), on it in stock's arithmetic
+('pair_loop bitwise': the *_bitwise_loop contestants) and on LIGGGHTS' own loop
 ('pair_loop stock': the *_stock_loop contestants).
 Springs as the paper (Sec. 4 and 5): kn 1e8 (2D) / 1e7 (3D) N/m, kt = kn/4, dt 5e-7 / 2e-7 s,
 damping ratio 0.05, mu 0.5; t_mu = 100 N, c_mu = 0 (2D) / 50 N (3D), b = 0.1: every bond stays intact in the timed run
@@ -66,10 +67,10 @@ LAWS = {
 }
 
 
-def with_stock_loop(text):
-    """The scene on LIGGGHTS' own pair loop ('pair_loop stock', docs/pair_loop.txt) instead of
-    our bonded loop, the default of the bonded laws."""
-    lines = [line + " pair_loop stock" if line.startswith("pair_style gran") and "bond/linear" in line
+def with_loop(text, loop):
+    """The scene on another pair loop of the bonded laws (docs/pair_loop.txt): 'stock',
+    LIGGGHTS' own, or 'bitwise', ours in stock's arithmetic, instead of the default 'bonded'."""
+    lines = [line + f" pair_loop {loop}" if line.startswith("pair_style gran") and "bond/linear" in line
              else line for line in text.splitlines()]
     return "\n".join(lines) + "\n"
 
@@ -138,8 +139,10 @@ def contestants(dim, data, steps, before):
         "bond_none_formed": dict(text=s("bond")),
         "bond_intact": dict(text=s("bond", True), bonds=True),
         "paper_intact": dict(text=s("paper", True), bonds=True),
-        "bond_intact_stock_loop": dict(text=with_stock_loop(s("bond", True)), bonds=True),
-        "paper_intact_stock_loop": dict(text=with_stock_loop(s("paper", True)), bonds=True),
+        "bond_intact_bitwise_loop": dict(text=with_loop(s("bond", True), "bitwise"), bonds=True),
+        "paper_intact_bitwise_loop": dict(text=with_loop(s("paper", True), "bitwise"), bonds=True),
+        "bond_intact_stock_loop": dict(text=with_loop(s("bond", True), "stock"), bonds=True),
+        "paper_intact_stock_loop": dict(text=with_loop(s("paper", True), "stock"), bonds=True),
     }
     if dim == "3d":
         from slaking_tools.bench.bench_pair_loop_profile import LAMMPS_BINARY, lammps_block

@@ -106,12 +106,15 @@ def lammps_block(steps):
 
 def contestants(dim, data, steps):
     s = lambda law, bonds=False: law_speed.scene(dim, data, steps, law, bonds)  # noqa: E731
-    old = law_speed.with_stock_loop
+    old = lambda text: law_speed.with_loop(text, "stock")  # noqa: E731
     c = {"stock_debian": dict(text=s("stock"), binary=harness.STOCK_BINARY)}
+    bitwise = lambda text: law_speed.with_loop(text, "bitwise")  # noqa: E731
     if dim == "3d":
         c["bond_intact"] = dict(text=s("bond", True), binary=harness.OUR_BINARY)
+        c["bond_intact_bitwise_loop"] = dict(text=bitwise(s("bond", True)), binary=harness.OUR_BINARY)
         c["bond_intact_stock_loop"] = dict(text=old(s("bond", True)), binary=harness.OUR_BINARY)
     c["paper_intact"] = dict(text=s("paper", True), binary=harness.OUR_BINARY)
+    c["paper_intact_bitwise_loop"] = dict(text=bitwise(s("paper", True)), binary=harness.OUR_BINARY)
     c["paper_intact_stock_loop"] = dict(text=old(s("paper", True)), binary=harness.OUR_BINARY)
     if dim == "3d":
         c["lammps_gran_hooke_history"] = dict(text=lammps_block(steps), binary=LAMMPS_BINARY)

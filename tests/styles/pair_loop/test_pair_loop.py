@@ -1,10 +1,12 @@
-"""The bonded pair loop (pair_gran_bonded.h, docs/pair_loop.txt) against LIGGGHTS' own loop
-('pair_loop stock'): the same scenes run by both give bitwise the same dumps (positions,
+"""The bonded pair loop in stock's arithmetic ('pair_loop bitwise', pair_gran_bonded.h,
+docs/pair_loop.txt) against LIGGGHTS' own loop ('pair_loop stock'): the same scenes run by
+both give bitwise the same dumps (positions,
 velocities, omega, forces, torques), the same per-pair forces and histories (compute
 pair/gran/local, whose pass the loops run too) and the same bond/stats counts, thermo printed
 to 15 digits. Scenes: bonds forming, breaking in tension and shear, rolling and not, gap
 bonds, swelling, walls, gravity, 2D and 3D, 1 and 2 ranks, and a restart resumed by the
-other loop."""
+other loop. The default loop, 'pair_loop bonded', which steps intact bonds on the bond
+kernels, is compared with the bitwise loop in test_kernel_path.py."""
 import os
 
 import numpy as np
@@ -13,7 +15,7 @@ import pytest
 import bond_scenes as sc
 from slaking_tools.layout import history_names
 
-LOOPS = ("bonded", "stock")
+LOOPS = ("bitwise", "stock")
 ATOM_COLUMNS = "id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz"
 
 
@@ -73,7 +75,7 @@ def test_lattice_breaking_is_bitwise_stock(run_liggghts, rolling, nprocs):
     runs = run_both(run_liggghts, lattice(rolling), nprocs=nprocs)
     end = assert_bitwise_same(runs)
     if nprocs == 2:
-        assert "2 by 1 by 1 MPI processor grid" in runs["bonded"].output
+        assert "2 by 1 by 1 MPI processor grid" in runs["bitwise"].output
         assert end["crossed"][-1] >= 24  # atoms migrated between the ranks
     # bonds broke in tension and in shear, some stayed
     assert end["bs[2]"][-1] > 0 and end["bs[3]"][-1] > 0 and end["bs[1]"][-1] > 0
@@ -92,12 +94,12 @@ def test_limit_force_takes_the_models_path_for_intact_bonds(run_liggghts):
                          "bond/linear" in line else line for line in script.splitlines()) + "\n"
     runs = run_both(run_liggghts, limited(damped))
     assert_bitwise_same(runs)
-    free = run_liggghts(with_loop(damped, "bonded"), subdir="free")
+    free = run_liggghts(with_loop(damped, "bitwise"), subdir="free")
     assert (free.workdir / "atoms.dump").read_text() != \
-        (runs["bonded"].workdir / "atoms.dump").read_text()
+        (runs["bitwise"].workdir / "atoms.dump").read_text()
 
 
-@pytest.mark.parametrize("writer,reader", [("stock", "bonded"), ("bonded", "stock")])
+@pytest.mark.parametrize("writer,reader", [("stock", "bitwise"), ("bitwise", "stock")])
 def test_restart_resumed_by_the_other_loop(run_liggghts, writer, reader):
     """The first half run by one loop writes the restart (the pair style is re-read from it,
     on the default loop, then re-defined); the second half by each loop is bitwise the same."""
@@ -133,7 +135,7 @@ def test_gap_bond_breaking_is_bitwise_stock(run_liggghts, velocity, broken):
     the lattice's and the 2D block's."""
     runs = run_both(run_liggghts, gap_pair("", velocity, 300))
     end = assert_bitwise_same(runs)
-    assert runs["bonded"].output.count("1 of them across a gap") == 1
+    assert runs["bitwise"].output.count("1 of them across a gap") == 1
     assert end[broken][-1] == 1 and end["bs[1]"][-1] == 0
 
 
@@ -176,7 +178,7 @@ thermo 100
 def test_2d_swelling_on_a_wall_is_bitwise_stock(run_liggghts, nprocs):
     runs = run_both(run_liggghts, disks_2d(), nprocs=nprocs)
     end = assert_bitwise_same(runs)
-    assert "117 bonds formed (117 of them across a gap)" in runs["bonded"].output
+    assert "117 bonds formed (117 of them across a gap)" in runs["bitwise"].output
     assert end["bs[6]"][-1] > 0
     assert end["bs[2]"][-1] + end["bs[3]"][-1] > 0
 
@@ -185,12 +187,13 @@ def test_bad_pair_loop_value_names_keyword_value_and_choices(run_liggghts):
     script = with_loop(lattice(steps=10), "fast")
     run = run_liggghts(script, check=False)
     assert run.returncode != 0
-    assert ("pair_loop = 'fast', but it must be 'bonded' (the default) or 'stock'"
-            in run.output)
+    assert ("pair_loop = 'fast', but it must be 'bonded' (the default), 'bitwise' (the bonded "
+            "loop in stock's arithmetic) or 'stock' (LIGGGHTS' own loop)" in run.output)
     missing = script.replace("pair_loop fast", "pair_loop")
     run = run_liggghts(missing, subdir="missing", check=False)
     assert run.returncode != 0
-    assert "keyword 'pair_loop' needs a value: 'bonded' (the default) or 'stock'" in run.output
+    assert ("keyword 'pair_loop' needs a value: 'bonded' (the default), 'bitwise' or 'stock'"
+            in run.output)
 
 
 def test_default_is_the_bonded_loop_and_stock_is_liggghts_own(run_liggghts):
@@ -209,10 +212,11 @@ def test_default_is_the_bonded_loop_and_stock_is_liggghts_own(run_liggghts):
     # each step adds the contact's Fn = kn * overlap (1 um, at rest, no damping)
     assert stock["s1"][-1] > 0
     assert np.diff(stock["s1"]) == pytest.approx(sc.KN * 1e-6, rel=1e-9)
-    bonded = run_liggghts(with_loop(script, "bonded"), subdir="bonded", check=False)
-    assert bonded.returncode != 0
-    assert ("pair_loop bonded: the summed normal force (sum_normal_force_) is not supported "
-            "by this loop; add 'pair_loop stock' to the pair_style") in bonded.output
+    for loop in ("bonded", "bitwise"):
+        refused = run_liggghts(with_loop(script, loop), subdir=loop, check=False)
+        assert refused.returncode != 0
+        assert (f"pair_loop {loop}: the summed normal force (sum_normal_force_) is not "
+                "supported by this loop; add 'pair_loop stock' to the pair_style") in refused.output
 
 
 REFERENCE = os.environ.get("SLAKING_REFERENCE_LIGGGHTS")
@@ -221,12 +225,12 @@ REFERENCE = os.environ.get("SLAKING_REFERENCE_LIGGGHTS")
 @pytest.mark.skipif(not REFERENCE, reason="set SLAKING_REFERENCE_LIGGGHTS to a build from "
                     "before the bonded loop (it has no pair_loop keyword) to compare with it")
 @pytest.mark.parametrize("scene", ["lattice", "disks_2d"])
-def test_default_loop_is_bitwise_a_build_without_it(run_liggghts, scene):
-    """Optional, with two binaries: the scene without the keyword (this build: the bonded
-    loop) and on the reference build (its only loop, stock's) gives the same dumps bitwise."""
+def test_bitwise_loop_is_bitwise_a_build_without_it(run_liggghts, scene):
+    """Optional, with two binaries: the scene on 'pair_loop bitwise' and on the reference
+    build (its only loop, stock's) gives the same dumps bitwise."""
     script = lattice() if scene == "lattice" else disks_2d()
-    runs = {"bonded": run_liggghts(script, subdir="bonded"),
+    runs = {"bitwise": run_liggghts(with_loop(script, "bitwise"), subdir="bitwise"),
             "stock": run_liggghts(script, subdir="stock", binary=REFERENCE)}
-    assert "pair_loop bonded" in runs["bonded"].output
+    assert "pair_loop bitwise" in runs["bitwise"].output
     assert "pair_loop" not in runs["stock"].output
     assert_bitwise_same(runs)
