@@ -1,7 +1,8 @@
 """Case-level costs of the 2D slaking case and the 3D core box, end to end (issue 25, item 3).
 
     /usr/bin/python3 bench/bench_case_profile.py [--cases slaking2d corebox3d] [--ranks 1 2]
-        [--window 20000] [--perf] [--callgrind-steps 0] [--workdir DIR] [--out case_profile]
+        [--window 20000] [--perf] [--callgrind-steps 0] [--pair-loop bonded|bitwise|stock]
+        [--workdir DIR] [--out case_profile]
 
 Each case runs its own input script (`input-scripts/<case>/in.<case>`, unchanged but for a
 `modify_timing on` line in front, which makes LIGGGHTS time every fix) with the settings of
@@ -26,6 +27,9 @@ window under `perf record` (all ranks) and reports the top symbols (`perf report
 instructions of the time loop serially (valgrind --tool=callgrind, a run of N steps
 subtracted from one of 2N, both resumed from the window's start): instructions per
 particle-step by CATEGORIES, the figure that does not depend on the load.
+--pair-loop runs the windows on that pair loop of the bonded law (docs/pair_loop.txt): a copy
+of the case's contact file with the keyword, beside the run folder; the window's start state
+is the default loop's either way, so that loops compare from the same state.
 Results: bench/results/<out>.json and Markdown tables on stdout.
 """
 import argparse
@@ -161,10 +165,23 @@ def window_start_state(run, name, binary):
     return state
 
 
-def window_vars(name, steps, tag):
+def window_vars(name, steps, tag, pair_loop=None):
     start = CASES[name]["window_start"]
-    return {"start": "resume", "restart_file": "ckpt.start.restart", "run_tag": tag,
-            "checkpoint_every": steps, "stop_after": start + steps}
+    out = {"start": "resume", "restart_file": "ckpt.start.restart", "run_tag": tag,
+           "checkpoint_every": steps, "stop_after": start + steps}
+    if pair_loop:
+        out["contact_file"] = f"../contact_bond_{pair_loop}.in"
+    return out
+
+
+def contact_file_on_loop(run, pair_loop):
+    """../contact_bond_<loop>.in beside the run folder: the paper's contact file with
+    'pair_loop <loop>' on its pair_style."""
+    text = (REPO / "input-scripts/common/contact_bond.in").read_text()
+    line = "            bond_gap_tolerance ${bond_gap_tolerance}\n"
+    assert text.count(line) == 1, "contact_bond.in: the pair_style's last line moved"
+    (run.parent / f"contact_bond_{pair_loop}.in").write_text(
+        text.replace(line, line[:-1] + f" pair_loop {pair_loop}\n"))
 
 
 def parse_window(log_text):
@@ -203,9 +220,9 @@ def perf_top(data, top):
                             sorted(by_category.items(), key=lambda kv: -kv[1])}}
 
 
-def run_window(run, name, nprocs, steps, perf, top, binary):
+def run_window(run, name, nprocs, steps, perf, top, binary, pair_loop=None):
     tag = f"w{nprocs}"
-    cmd = liggghts_command(run, name, window_vars(name, steps, tag), nprocs, binary)
+    cmd = liggghts_command(run, name, window_vars(name, steps, tag, pair_loop), nprocs, binary)
     cmd += ["-log", f"log.{tag}"]
     if perf:
         cmd = ["perf", "record", "-F", "499", "-o", f"perf.{tag}.data", "--"] + cmd
@@ -214,19 +231,21 @@ def run_window(run, name, nprocs, steps, perf, top, binary):
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     result = parse_window((run / f"log.{tag}").read_text(errors="replace"))
     result["load_average_1min"] = [round(load_before, 2), round(load_average(), 2)]
+    log = (run / f"log.{tag}").read_text(errors="replace")
+    result["pair_loop"] = re.findall(r"pair_style gran: pair_loop (\w+)", log)[-1]
     if perf:
         result["perf"] = perf_top(run / f"perf.{tag}.data", top)
         (run / f"perf.{tag}.data").unlink()
     return result
 
 
-def callgrind_counts(run, name, steps, binary):
+def callgrind_counts(run, name, steps, binary, pair_loop=None):
     """Instructions per particle-step of the time loop by CATEGORIES (inclusive counts of
     the functions that match, exclusive of each other by construction: self counts)."""
     counts = {}
     for n in (steps, 2 * steps):
         out = run / f"cg.{n}.out"
-        cmd = liggghts_command(run, name, window_vars(name, n, f"cg{n}"), 1, binary)
+        cmd = liggghts_command(run, name, window_vars(name, n, f"cg{n}", pair_loop), 1, binary)
         subprocess.run(["nice", "-n", "5", "valgrind", "--tool=callgrind",
                         f"--callgrind-out-file={out}"] + cmd + ["-log", f"log.cg{n}"], cwd=run,
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -299,6 +318,8 @@ def main(argv=None):
                     help="run folders and the window-start checkpoints (kept and reused)")
     ap.add_argument("--specimens", default=str(Path.home() / ".cache/slaking-dem/bench"))
     ap.add_argument("--binary", default=str(OUR_BINARY))
+    ap.add_argument("--pair-loop", choices=["bonded", "bitwise", "stock"],
+                    help="the windows on this pair loop (default: the case's, bonded)")
     ap.add_argument("--out", default="case_profile")
     args = ap.parse_args(argv)
     if args.perf:
@@ -310,18 +331,22 @@ def main(argv=None):
                             stdout=subprocess.PIPE, text=True).stdout.strip()
     results = {"date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
                "commit": commit, "machine": platform.node(), "cores": os.cpu_count(),
-               "binary": str(binary), "window_steps": args.window, "cases": {}}
+               "binary": str(binary), "window_steps": args.window,
+               "pair_loop": args.pair_loop or "bonded (the default)", "cases": {}}
     for name in args.cases:
         run = case_folder(name, args.workdir, args.specimens)
         window_start_state(run, name, binary)
+        if args.pair_loop:
+            contact_file_on_loop(run, args.pair_loop)
         case = {"date": results["date"], "commit": commit, "load_note": LOAD_NOTE,
                 "window": [CASES[name]["window_start"], CASES[name]["window_start"] + args.window],
                 "settings": CASES[name]["vars"], "windows": {}}
         for nprocs in args.ranks:
             case["windows"][str(nprocs)] = run_window(run, name, nprocs, args.window, args.perf,
-                                                      args.top, binary)
+                                                      args.top, binary, args.pair_loop)
         if args.callgrind_steps:
-            case["callgrind"] = callgrind_counts(run, name, args.callgrind_steps, binary)
+            case["callgrind"] = callgrind_counts(run, name, args.callgrind_steps, binary,
+                                                 args.pair_loop)
         results["cases"][name] = case
     out = REPO / "bench" / "results" / f"{args.out}.json"
     if out.exists():  # the cases not run now stay as they were recorded (each has its date)

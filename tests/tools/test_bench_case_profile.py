@@ -72,3 +72,20 @@ def test_window_resumes_at_its_start_and_stops_after_its_steps():
     core = bench.CASES["corebox3d"]["window_start"]
     # the core box's at 1 s / 20 / 2e-7 s = 250,000 steps
     assert core < 250000 < core + 20000
+
+
+def test_pair_loop_gives_the_windows_a_contact_file_with_the_keyword(tmp_path):
+    """--pair-loop: the window's vars point the case at a copy of the paper's contact file
+    whose pair_style carries the keyword (and only then: the default runs the case's own)."""
+    assert "contact_file" not in bench.window_vars("corebox3d", 100, "w1")
+    assert bench.window_vars("slaking2d", 100, "w1")["start"] == "resume"
+    v = bench.window_vars("corebox3d", 100, "w1", "bitwise")
+    assert v["contact_file"] == "../contact_bond_bitwise.in"
+    run = tmp_path / "case" / "run"
+    run.mkdir(parents=True)
+    bench.contact_file_on_loop(run, "bitwise")
+    text = (run / v["contact_file"]).read_text()
+    style = text[text.index("pair_style"):text.index("pair_coeff")]
+    assert style.rstrip().endswith("bond_gap_tolerance ${bond_gap_tolerance} pair_loop bitwise")
+    original = (bench.REPO / "input-scripts/common/contact_bond.in").read_text()
+    assert text.replace(" pair_loop bitwise", "") == original
