@@ -4,13 +4,12 @@
 
     The bond list of issue 25's design, as its floor: intact bonds kept in
     structure-of-arrays form (sorted by i) and stepped in one loop with our
-    pure kernels (bond_step_kernel.h, rolling_resistance_kernel.h), no
-    neighbour list, no LIGGGHTS. One bond's step is the physics of
-    pair_loop bonded's intact-bond path (pair_gran_bonded.h intact_contact<3>
-    with cohesion bond/linear's intact_contact_step): the surface model's
-    kinematics, the normal spring and damping, bond_step, the forces and
-    torques on both atoms, and for the paper's law the rolling step of
-    rolling_friction bond/width. bench/bond_list_floor.cpp measures it.
+    pure kernels (bond_pair_kernel.h, bond_step_kernel.h,
+    rolling_resistance_kernel.h), no neighbour list, no LIGGGHTS. One bond's
+    step is pair_loop bonded's for an intact bond (cohesion bond/linear's
+    intact_bond_step): the kinematics at the contact point, bond_step, the
+    force and torques on both atoms, and for the paper's law the rolling
+    step of rolling_friction bond/width. bench/bond_list_floor.cpp measures it.
 ------------------------------------------------------------------------- */
 
 #ifndef SLAKING_BOND_LIST_H
@@ -18,6 +17,7 @@
 
 #include <cmath>
 #include <vector>
+#include "bond_pair_kernel.h"
 #include "bond_step_kernel.h"
 #include "rolling_resistance_kernel.h"
 
@@ -100,31 +100,14 @@ int step_bonds(BondList &bonds, const std::vector<BondLaw> &laws, const Atoms &a
     const int i = bi[b], j = bj[b];
     const BondLaw &law = law_of[blaw[b]];
 
-    // the surface model's kinematics (SurfaceModel<SURFACE_DEFAULT>, as
-    // intact_contact<3>): en from j to i, the contact point at cri, crj
-    const double dx = x[3*i] - x[3*j];
-    const double dy = x[3*i + 1] - x[3*j + 1];
-    const double dz = x[3*i + 2] - x[3*j + 2];
-    const double r = std::sqrt(dx*dx + dy*dy + dz*dz);
-    const double rinv = 1./r;
+    // the kinematics at the contact point (bond_pair_kernel.h), en from j to i
+    const double delta[3] = { x[3*i] - x[3*j], x[3*i + 1] - x[3*j + 1], x[3*i + 2] - x[3*j + 2] };
+    const double r = std::sqrt(delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2]);
     const double radi = radius[i], radj = radius[j];
-    const double deltan = radi + radj - r;
     SlakingBond::BondKinematics k;
-    k.en[0] = dx*rinv; k.en[1] = dy*rinv; k.en[2] = dz*rinv;
-    const double cri = radi - 0.5*deltan;
-    const double crj = radj - 0.5*deltan;
-    const double vr1 = v[3*i] - v[3*j];
-    const double vr2 = v[3*i + 1] - v[3*j + 1];
-    const double vr3 = v[3*i + 2] - v[3*j + 2];
-    const double vn = vr1*k.en[0] + vr2*k.en[1] + vr3*k.en[2];
-    const double wr1 = (cri*omega[3*i] + crj*omega[3*j])*rinv;
-    const double wr2 = (cri*omega[3*i + 1] + crj*omega[3*j + 1])*rinv;
-    const double wr3 = (cri*omega[3*i + 2] + crj*omega[3*j + 2])*rinv;
-    k.vt[0] = (vr1 - vn*k.en[0]) - (dz*wr2 - dy*wr3);
-    k.vt[1] = (vr2 - vn*k.en[1]) - (dx*wr3 - dz*wr1);
-    k.vt[2] = (vr3 - vn*k.en[2]) - (dy*wr1 - dx*wr2);
-    k.overlap = deltan;
-    k.vn = vn;
+    double cri, crj;
+    SlakingBond::pair_kinematics<3>(delta, r, radi + radj - r, radi, radj, &v[3*i], &v[3*j],
+                                    &omega[3*i], &omega[3*j], k, cri, crj);
     // the normal model's damping, m* applied (hooke/stiffness, not absolute)
     const double mi = rmass[i], mj = rmass[j];
     const double meff = mi*mj/(mi + mj);
@@ -142,17 +125,13 @@ int step_bonds(BondList &bonds, const std::vector<BondLaw> &laws, const Atoms &a
     }
     sx[b] = s.shear[0]; sy[b] = s.shear[1]; sz[b] = s.shear[2];
 
-    // cohesion bond/linear's apply<3>: the normal force along en, the shear
-    // force in the tangent plane, torques about the contact point
-    const double fn = s.fn_elastic + s.fn_damping;
-    const double ex = k.en[0], ey = k.en[1], ez = k.en[2];
-    const double ftx = s.ft[0], fty = s.ft[1], ftz = s.ft[2];
-    const double tor_x = ey*ftz - ez*fty, tor_y = ez*ftx - ex*ftz, tor_z = ex*fty - ey*ftx;
-    const double fx = fn*ex + ftx, fy = fn*ey + fty, fz = fn*ez + ftz;
-    f[3*i] += fx; f[3*i + 1] += fy; f[3*i + 2] += fz;
-    f[3*j] -= fx; f[3*j + 1] -= fy; f[3*j + 2] -= fz;
-    double ti_x = -cri*tor_x, ti_y = -cri*tor_y, ti_z = -cri*tor_z;
-    double tj_x = -crj*tor_x, tj_y = -crj*tor_y, tj_z = -crj*tor_z;
+    // the force along en plus the shear force, torques about the contact point
+    const SlakingBond::PairForces p = SlakingBond::pair_forces<3>(
+        k.en, s.fn_elastic + s.fn_damping, s.ft[0], s.ft[1], s.ft[2], cri, crj);
+    f[3*i] += p.force[0]; f[3*i + 1] += p.force[1]; f[3*i + 2] += p.force[2];
+    f[3*j] -= p.force[0]; f[3*j + 1] -= p.force[1]; f[3*j + 2] -= p.force[2];
+    double ti_x = p.torque_i[0], ti_y = p.torque_i[1], ti_z = p.torque_i[2];
+    double tj_x = p.torque_j[0], tj_y = p.torque_j[1], tj_z = p.torque_j[2];
 
     if (ROLLING) {
       // rolling_friction bond/width on an intact bond (BondWidthRolling::step)

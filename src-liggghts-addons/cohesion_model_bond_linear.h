@@ -374,7 +374,7 @@ namespace ContactModels {
       return true;
     }
 
-    // pair_loop bonded's path for an intact bond at a gap: bonded_close's
+    // pair_loop bitwise's path for an intact bond at a gap: bonded_close's
     // arithmetic on the pair's values (delta = x_i - x_j, rsq its square,
     // vi, vj the velocities, mi, mj the masses). Returns false as
     // intact_contact_step does; true: the bond's forces are in i_forces, j_forces.
@@ -384,41 +384,15 @@ namespace ContactModels {
                          const double *vi, const double *vj, double mi, double mj,
                          ForceData & i_forces, ForceData & j_forces)
     {
-      double * const hist = &c.history[history_offset];
-      double * const shear = &c.history[shear_offset];
-      const double r_dist = std::sqrt(rsq);
-      const double overlap = c.radsum - r_dist;
-      const TypePair &t = type_pairs[c.type_pair];
-      SlakingBond::BondParams wet;
-      if (softening) soften(t, c.i, c.j, hist, wet);
-      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
-      SlakingBond::BondKinematics k;
-      double cri, crj;
-      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
-                                        c.omega_i, c.omega_j, k, cri, crj);
-      const double damping_mass = absolute_damping ? 1. : SlakingDEM::reduced_mass(mi, mj);
-      k.gamma_n = damping_mass*t.gamma_n;
-      k.gamma_t = damping_mass*t.gamma_t;
-      k.dt = intact_dt;
-
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
-      if (reach_checked_each_step && !within_reach(hist, t, c.radsum, -overlap)) return false;
-      if (r.state != SlakingBond::BOND_INTACT) return false;
-      if (c.computeflag && !within_reach_next_step(c.radsum, -overlap, k.vn, step_dt))
-        return false;
-      if (c.update_history)
-        for (int d = 0; d < 3; d++) shear[d] = r.shear[d];
-      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
-
-      apply<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1], r.ft[2], cri, crj, i_forces,
-                 j_forces);
-      if (ROLLS) {
-        const double fn_eff = SlakingRolling::effective_normal_force(
-            r.fn_elastic, true, hist[SlakingBond::SLOT_TENSILE_CAPACITY]);
+      IntactStep s;
+      if (!step_intact<DIM>(c, delta, rsq, vi, vj, SlakingDEM::reduced_mass(mi, mj), s)) return false;
+      const SlakingBond::BondStepResult &r = s.result;
+      apply<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1], r.ft[2], s.cri, s.crj,
+                 i_forces, j_forces);
+      if (ROLLS)
         rolling.step<false, DIM>(c.type_pair, c.radi, c.radj, c.update_history, intact_dt,
-                                 c.history, 1., k.en, fn_eff, c.omega_i, c.omega_j, i_forces,
-                                 j_forces);
-      }
+                                 c.history, 1., s.k.en, s.fn_rolling, c.omega_i, c.omega_j,
+                                 i_forces, j_forces);
       return true;
     }
 
@@ -438,41 +412,15 @@ namespace ContactModels {
                           const double *vi, const double *vj, double meff,
                           SlakingBond::PairForces & out)
     {
-      double * const hist = &c.history[history_offset];
-      double * const shear = &c.history[shear_offset];
-      const double r_dist = std::sqrt(rsq);
-      const double overlap = c.radsum - r_dist;
-      const TypePair &t = type_pairs[c.type_pair];
-      SlakingBond::BondParams wet;
-      if (softening) soften(t, c.i, c.j, hist, wet);
-      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
-      SlakingBond::BondKinematics k;
-      double cri, crj;
-      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
-                                        c.omega_i, c.omega_j, k, cri, crj);
-      const double damping_mass = absolute_damping ? 1. : meff;
-      k.gamma_n = damping_mass*t.gamma_n;
-      k.gamma_t = damping_mass*t.gamma_t;
-      k.dt = intact_dt;
-
-      const SlakingBond::BondStepResult r = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), k);
-      if (reach_checked_each_step && !within_reach(hist, t, c.radsum, overlap < 0. ? -overlap : 0.))
-        return false;
-      if (r.state != SlakingBond::BOND_INTACT) return false;
-      if (c.computeflag && !within_reach_next_step(c.radsum, -overlap, k.vn, step_dt))
-        return false;
-      if (c.update_history)
-        for (int d = 0; d < 3; d++) shear[d] = r.shear[d];
-      hist[SlakingBond::SLOT_NORMAL_FORCE] = r.fn_elastic;
-
-      out = SlakingBond::pair_forces<DIM>(k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
-                                          r.ft[2], cri, crj);
+      IntactStep s;
+      if (!step_intact<DIM>(c, delta, rsq, vi, vj, meff, s)) return false;
+      const SlakingBond::BondStepResult &r = s.result;
+      out = SlakingBond::pair_forces<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
+                                          r.ft[2], s.cri, s.crj);
       if (ROLLS) {
-        const double fn_eff = SlakingRolling::effective_normal_force(
-            r.fn_elastic, true, hist[SlakingBond::SLOT_TENSILE_CAPACITY]);
         double moment[3];
         rolling.moment_step<false, DIM>(c.type_pair, c.radi, c.radj, c.update_history,
-                                        intact_dt, c.history, k.en, fn_eff, c.omega_i,
+                                        intact_dt, c.history, s.k.en, s.fn_rolling, c.omega_i,
                                         c.omega_j, moment);
         for (int d = DIM == 2 ? 2 : 0; d < 3; d++) {
           out.torque_i[d] -= moment[d];
@@ -483,6 +431,51 @@ namespace ContactModels {
     }
 
   private:
+    // An intact bond's step on its pair's values, in contact or at a gap (the
+    // two paths above): its kinematics, bond_step, the reach checks, and the
+    // spring and normal force written to the history line. false: the step
+    // needs the models' path (a break or a failing check), nothing written.
+    struct IntactStep {
+      SlakingBond::BondStepResult result;
+      SlakingBond::BondKinematics k;
+      double cri, crj;     // the contact point from each centre
+      double fn_rolling;   // the rolling cap's effective normal force
+    };
+
+    template<int DIM>
+    inline __attribute__((always_inline))
+    bool step_intact(const IntactPair & c, const double *delta, double rsq, const double *vi,
+                     const double *vj, double meff, IntactStep & s)
+    {
+      double * const hist = &c.history[history_offset];
+      double * const shear = &c.history[shear_offset];
+      const double r_dist = std::sqrt(rsq);
+      const double overlap = c.radsum - r_dist;
+      const TypePair &t = type_pairs[c.type_pair];
+      SlakingBond::BondParams wet;
+      if (softening) soften(t, c.i, c.j, hist, wet);
+      const SlakingBond::BondParams &bond = softening ? wet : t.bond;
+      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
+                                        c.omega_i, c.omega_j, s.k, s.cri, s.crj);
+      const double damping_mass = absolute_damping ? 1. : meff;
+      s.k.gamma_n = damping_mass*t.gamma_n;
+      s.k.gamma_t = damping_mass*t.gamma_t;
+      s.k.dt = intact_dt;
+
+      s.result = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), s.k);
+      const double gap = overlap < 0. ? -overlap : 0.;
+      if (reach_checked_each_step && !within_reach(hist, t, c.radsum, gap)) return false;
+      if (s.result.state != SlakingBond::BOND_INTACT) return false;
+      if (c.computeflag && !within_reach_next_step(c.radsum, -overlap, s.k.vn, step_dt))
+        return false;
+      if (c.update_history)
+        for (int d = 0; d < 3; d++) shear[d] = s.result.shear[d];
+      hist[SlakingBond::SLOT_NORMAL_FORCE] = s.result.fn_elastic;
+      s.fn_rolling = SlakingRolling::effective_normal_force(
+          s.result.fn_elastic, true, hist[SlakingBond::SLOT_TENSILE_CAPACITY]);
+      return true;
+    }
+
     // The bond's step on a touching pair and on a pair at a gap, defined in
     // cohesion_model_bond_linear.cpp (not inlined: one call per bond).
     template<int DIM>

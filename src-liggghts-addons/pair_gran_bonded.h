@@ -9,26 +9,29 @@
     PairGranBondedPath is what LIGGGHTS' pair-style factory creates for these
     two combinations (pair_gran_bonded.cpp registers it). Its keyword
     'pair_loop' picks, once, the loop that runs: 'bonded' (the default, and
-    after read_restart) is BondedPairLoop below; 'stock' is LIGGGHTS' own
-    PairStyles::Granular<ContactModel<...>> (pair_gran_base.h), the code
-    that ran these combinations before. Exactly one of the two is built, so
-    the history slots are registered once, in the same order either way.
+    after read_restart) and 'bitwise' are BondedPairLoop below; 'stock' is
+    LIGGGHTS' own PairStyles::Granular<ContactModel<...>> (pair_gran_base.h),
+    the code that ran these combinations before. Exactly one of them is
+    built, so the history slots are registered once, in the same order.
 
     BondedPairLoop owns the same sub-models as stock's ContactModel, built,
     set up and called in the same order (contact_models.h), so the history
     layout, the settings, the checks and the restart format are the same.
     Unbonded and broken contacts are evaluated by the models' code. An
-    intact bond takes a lean path (intact_contact, intact_gap): the same
-    operations in the same order on the pair's values, without the set-up
-    structs and the models' per-contact look-ups, and the models' path
-    whenever its step needs more (a break, a failing reach check). Pairs
-    beyond the contact distance are skipped before any set-up, unbonded
-    pairs apart get none of the set-up their models do not read, and the
-    per-pair tests of features it does not support are replaced by one
-    check per pass that stops the run and names them. Each pass is an
-    instance for its dimension and for whether it is a time step's
-    (pass<DIM, STEP>): the tests of those are made once per pass.
-    Results are bit for bit stock's (tests/styles/pair_loop/).
+    intact bond, with 'bonded', takes the bond kernels' path (cohesion
+    bond/linear's intact_bond_step on bond_pair_kernel.h): the same physics
+    in fewer operations, which differ from the models' in the last bit on a
+    bond formed at a gap. With 'bitwise' it takes the lean paths
+    (intact_contact, intact_gap): the models' operations in their order on
+    the pair's values, without the set-up structs and the models' per-contact
+    look-ups, bit for bit stock's (tests/styles/pair_loop/). Either falls back
+    to the models' path whenever its step needs more (a break, a failing
+    reach check). Pairs beyond the contact distance are skipped before any
+    set-up, unbonded pairs apart get none of the set-up their models do not
+    read, and the per-pair tests of features it does not support are
+    replaced by one check per pass that stops the run and names them. Each
+    pass is an instance for its dimension and for whether it is a time
+    step's (pass<DIM, STEP>): the tests of those are made once per pass.
     Docs: docs/pair_loop.txt.
 ------------------------------------------------------------------------- */
 

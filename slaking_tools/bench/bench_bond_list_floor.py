@@ -68,14 +68,17 @@ PROGRAM_TOTAL = re.compile(r"([0-9,]+) \(100.0%\)\s+PROGRAM TOTALS")
 # The bond loop's parts: bench/bond_list.h from the line holding each marker to the next
 # marker (a name may come twice), and the kernels it inlines, by file.
 LOOP_PARTS = [("loop and the bond's indices", "for (int b = 0; b < n; b++)"),
-              ("kinematics and damping", "// the surface model's kinematics"),
+              ("kinematics and damping", "// the kinematics at the contact point"),
               ("bond step", "SlakingBond::BondMemory m;"),
-              ("forces and torques on both atoms", "// cohesion bond/linear's apply<3>"),
+              ("forces and torques on both atoms", "// the force along en plus the shear force"),
               ("rolling", "if (ROLLING) {"),
               ("forces and torques on both atoms", "torque[3*i] += ti_x"),
               (None, "return broken;")]
 KERNEL_PARTS = {"bond_step_kernel.h": "bond step", "bond_envelope_kernel.h": "bond step",
                 "rolling_resistance_kernel.h": "rolling"}
+# a kernel file of two parts: its lines before the marker's line, and from it on
+SPLIT_KERNELS = {"bond_pair_kernel.h": ("kinematics and damping", "forces and torques on both atoms",
+                                        "struct PairForces {")}
 ANNOTATED = re.compile(r"^-- Auto-annotated source: (.+?)\s*$")
 LINE_COUNT = re.compile(r"^\s*([0-9,]+|\.)\s")
 CALL_LINE = re.compile(r"^\s*[0-9,]+ \([ 0-9.]+%\)\s+=> ")  # a call's cost, inserted below its line
@@ -168,6 +171,12 @@ def parts_of(counts, source):
         name = KERNEL_PARTS.get(Path(f).name)
         if name:
             parts[name] += sum(c)
+        if Path(f).name in SPLIT_KERNELS:
+            before, after, marker = SPLIT_KERNELS[Path(f).name]
+            lines = (REPO / "src-liggghts-addons" / Path(f).name).read_text().splitlines()
+            at = next(k for k, text in enumerate(lines) if marker in text)
+            parts[before] += sum(c[:at])
+            parts[after] += sum(c[at:])
     return parts
 
 
