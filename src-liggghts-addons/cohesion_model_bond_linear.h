@@ -325,7 +325,7 @@ namespace ContactModels {
       reach_checked_each_step = !update_history || radii_can_change;
     }
 
-    // pair_loop bonded's path for an intact bond in contact (pair_gran_bonded.h):
+    // pair_loop bitwise's path for an intact bond in contact (pair_gran_bonded.h):
     // bonded_intersect's arithmetic on the pair's values, with the surface and
     // normal models' results given (i_forces, j_forces hold the normal force).
     // Returns false when the step needs bonded_intersect itself (a break, or a

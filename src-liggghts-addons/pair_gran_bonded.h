@@ -408,10 +408,13 @@ private:
                                bond.force[2], delx, dely, delz);
             continue;
           }
-          // a break or a failing check: the models' path below
+          // a break or a failing check: the models' path below (the lean
+          // paths are the models' arithmetic: they would fail alike)
         }
+        // the bitwise lean paths: intact bonds that the kernels do not take
+        const bool lean_intact = intact && !kernel_bonds;
         double r = 0., rinv = 0., mj = 0., meff = 0.;
-        if (intact && !touching) {
+        if (lean_intact && !touching) {
           IntactPair c;
           set_pair(c, i, j, itype_row + jtype, radi, radj, radsum, line,
                    contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
@@ -441,7 +444,7 @@ private:
             if (i_frozen) meff = mj;
             if (mask[j] & freeze_group_bit) meff = mi;
           }
-          if (intact) {
+          if (lean_intact) {
             IntactContact c;
             set_pair(c, i, j, itype_row + jtype, radi, radj, radsum, line,
                      contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
