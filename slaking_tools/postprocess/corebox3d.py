@@ -17,6 +17,8 @@ counts.<tag>.txt of every tag found give the end walls' axial forces. Writes the
   swelling's restraint; the drop is the core's failure), when counts files are there;
 - results.json (or --results): the profile, the end-to-middle ratios, and the broken
   bonds on the lateral surface with the linear-crack measure.
+Particles of the first frame missing from the last stop it, unless --allow-missing: then
+they are counted (missing_spheres and their ids) and the others measured.
 
 The core's axis is z, centred at 0 (x = y = 0), as ../input-scripts/corebox3d makes it.
 Broken bonds are the bonds intact in the first bond dump that are not intact in the last
@@ -27,6 +29,7 @@ two spheres, in the initial state, is within one mean diameter of the core's sur
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -265,7 +268,7 @@ def plot_end_forces(forces, path):
 
 
 def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
-            results_name="results.json", pictures=True) -> dict:
+            results_name="results.json", pictures=True, allow_missing=False) -> dict:
     run_dir = Path(run_dir)
     tags = str(tag).split(",")
     frames = read_dump(run_dir / f"dump.{tags[0]}.particles")
@@ -274,8 +277,16 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
     if len(frames) < 2:
         raise ValueError(f"{run_dir}: the particle dump has {len(frames)} frame(s), needs 2")
     initial, final = positions(frames[0]), positions(frames[-1])
-    if not np.array_equal(initial["id"], final["id"]):
-        raise ValueError(f"{run_dir}: particles were lost between the first and last frame")
+    missing = np.setdiff1d(initial["id"], final["id"])
+    if len(missing) or not np.array_equal(initial["id"], final["id"]):
+        if not allow_missing or np.setdiff1d(final["id"], initial["id"]).size:
+            raise ValueError(f"{run_dir}: particles were lost between the first and last frame "
+                             f"({len(missing)} of the first are missing from the last; "
+                             "--allow-missing measures the others and counts them)")
+        print(f"corebox3d: {len(missing)} particles of the first frame are missing from the "
+              "last (deleted or lost); measured without them", file=sys.stderr)
+        keep = np.isin(initial["id"], final["id"])  # both sorted by id (read_dump)
+        initial = {k: v[keep] for k, v in initial.items()}
     d_mean = 2 * float(initial["radius"].mean())
     surface = np.hypot(*initial["x"][:, :2].T) + initial["radius"] > core_radius - 0.5 * d_mean
     out = ejected(final, core_radius, core_length)
@@ -292,6 +303,9 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
                          f"match particle frames {frames[0]['timestep']}..{frames[-1]['timestep']}")
     broken = broken_bonds(first, last)
     index = {i: k for k, i in enumerate(initial["id"])}
+    # a bond of a missing sphere is gone with it: counted apart, not as broken
+    gone = [p for p in broken if p[0] not in index or p[1] not in index]
+    broken = [p for p in broken if p[0] in index and p[1] in index]
     rows = np.array([[index[a], index[b]] for a, b in broken], dtype=int).reshape(-1, 2)
     mid = 0.5 * (initial["x"][rows[:, 0]] + initial["x"][rows[:, 1]])
     on_surface = np.hypot(mid[:, 0], mid[:, 1]) > core_radius - d_mean
@@ -309,6 +323,9 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         "lateral_displacement_max_bin_z_m": float(0.5 * (edges[k_max] + edges[k_max + 1])),
         "lateral_displacement_max_m": float(lateral[~out].max()),
         "ejected_spheres": int(out.sum()),
+        "missing_spheres": int(len(missing)),
+        "missing_sphere_ids": missing.astype(int).tolist(),
+        "bonds_gone_with_missing_spheres": len(gone),
         "ends": end_measures(mean_all),
         "surface": crack,
     }
@@ -346,13 +363,17 @@ def main(argv=None):
     p.add_argument("--axial-bins", type=int, default=10)
     p.add_argument("--sectors", type=int, default=12)
     p.add_argument("--results", default="results.json")
+    p.add_argument("--allow-missing", action="store_true",
+                   help="measure a run whose last frame lacks particles of the first (deleted: "
+                   "delete_atoms) on the others, and count them, instead of stopping")
     a = p.parse_args(argv)
     r = analyse(a.run_dir, a.core_radius, a.core_length, a.run_tag, a.axial_bins, a.sectors,
-                a.results)
+                a.results, allow_missing=a.allow_missing)
     print(f"{r['particles']} spheres, {r['bonds_at_start']} bonds, {r['bonds_broken']} broken; "
           f"{r['surface']['broken_surface_bonds']} on the lateral surface; linear crack: "
           f"{r['surface']['linear_crack_along_axis']}; ends/middle: {r['ends']}; "
           f"{r['ejected_spheres']} thrown out of the box (left out of profile and pictures)" +
+          (f"; {r['missing_spheres']} missing at the end" if r["missing_spheres"] else "") +
           (f"; end force peak {r['end_force_peak']}" if "end_force_peak" in r else ""))
 
 

@@ -123,6 +123,35 @@ def test_lost_particles_are_an_error(tmp_path):
         corebox3d.analyse(tmp_path, R, L, pictures=False)
 
 
+def test_missing_particles_allowed_are_counted_and_the_rest_measured(tmp_path):
+    """A chain that deleted two spheres (delete_atoms): with allow_missing they are counted
+    by id, and the profile is that of the others (the hi-end fifth moved 1 mm, the rest 0)."""
+    x0 = core_spheres()
+    x1 = x0.copy()
+    x1[:, 0] += np.where(x0[:, 2] > 0.3 * L, 1e-3, 0.0)
+    gone = [0, 5]  # ids 1 and 6
+    keep = np.setdiff1d(np.arange(len(x0)), gone)
+    write_dump(tmp_path / "dump.0.particles", [(0, x0)], D / 2)
+    with open(tmp_path / "dump.0.particles", "a") as f:
+        f.write(f"ITEM: TIMESTEP\n1000\nITEM: NUMBER OF ATOMS\n{len(keep)}\n"
+                "ITEM: BOX BOUNDS mm mm mm\n-1 1\n-1 1\n-1 1\n"
+                "ITEM: ATOMS id type x y z vx vy vz radius\n")
+        for i in keep:
+            f.write(f"{i + 1} 1 {x1[i, 0]} {x1[i, 1]} {x1[i, 2]} 0 0 0 {D / 2}\n")
+    pairs = neighbour_pairs(x0)
+    # the bonds of the missing spheres are gone with them; none of the others broke
+    kept = [p for p in pairs if p[0] not in (1, 6) and p[1] not in (1, 6)]
+    write_bonds(tmp_path / "bonds.0.txt", [(0, pairs, np.ones(len(pairs))),
+                                           (1000, kept, np.ones(len(kept)))])
+    with pytest.raises(ValueError, match="2 of the first are missing"):
+        corebox3d.analyse(tmp_path, R, L, n_bins=5, pictures=False)
+    r = corebox3d.analyse(tmp_path, R, L, n_bins=5, pictures=False, allow_missing=True)
+    assert r["missing_spheres"] == 2 and r["missing_sphere_ids"] == [1, 6]
+    assert r["particles"] == len(x0) - 2
+    assert r["bonds_broken"] == 0 and r["bonds_gone_with_missing_spheres"] == len(pairs) - len(kept) > 0
+    assert r["lateral_displacement_mean_m"] == pytest.approx([0.0] * 4 + [1e-3], abs=1e-15)
+
+
 def test_mismatched_bond_frames_are_an_error(tmp_path):
     make_run(tmp_path, lambda x: np.zeros(len(x)), lambda pairs, x: np.ones(len(pairs)))
     text = (tmp_path / "bonds.0.txt").read_text().replace("TIMESTEP\n1000", "TIMESTEP\n900")
