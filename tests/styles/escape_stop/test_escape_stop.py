@@ -148,3 +148,13 @@ run             345
     assert np.array_equal(a, b)
     said = [l for l in resumed.output.splitlines() if l.startswith("Fix escape/stop catch:")]
     assert len(said) == 1 and "step 1700:" in said[0]
+
+
+def test_only_the_group_is_stopped(run_liggghts):
+    """The fix's group without the particle that leaves: it flies on."""
+    result = run_liggghts(script("group others id 2 3\n"
+                                 "fix catch others escape/stop region scene every 50"))
+    frame = last_frame(result.workdir / "dump.state")
+    assert frame[0, 1] == pytest.approx(X0_OUT + V_OUT * 4000 * DT, rel=1e-12)
+    assert frame[0, 2] == V_OUT
+    assert not [l for l in result.output.splitlines() if l.startswith("Fix escape/stop")]
