@@ -25,3 +25,11 @@ def box(lo, hi, types: int = 1) -> str:
     """The simulation box from the corner lo to hi (3 numbers each, m) with `types` atom types."""
     bounds = " ".join(f"{float(a)!r} {float(b)!r}" for a, b in zip(lo, hi))
     return f"region box block {bounds} units box\ncreate_box {types} box\n"
+
+
+def contact_properties(kn: float, kt: float, gamman: float, gammat: float, mu: float) -> str:
+    """The one-type property/global lines of a hooke/stiffness contact with tangential history:
+    normal and tangential stiffness (N/m), damping (1/s per unit m*), friction coefficient."""
+    values = {"kn": kn, "kt": kt, "gamman": gamman, "gammat": gammat, "coefficientFriction": mu}
+    return "".join(f"fix m_{name} all property/global {name} peratomtypepair 1 {value!r}\n"
+                   for name, value in values.items())

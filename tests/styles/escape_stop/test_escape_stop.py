@@ -26,12 +26,7 @@ EDGE = 0.05                              # the region's +x face
 MODEL = f"""\
 neighbor        0.0005 bin
 neigh_modify    delay 0
-fix             m1 all property/global kn peratomtypepair 1 2000.0
-fix             m2 all property/global kt peratomtypepair 1 1500.0
-fix             m3 all property/global gamman peratomtypepair 1 5.0
-fix             m4 all property/global gammat peratomtypepair 1 5.0
-fix             m5 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style      gran model hooke/stiffness tangential history
+{scene.contact_properties(kn=2000.0, kt=1500.0, gamman=5.0, gammat=5.0, mu=0.5)}pair_style      gran model hooke/stiffness tangential history
 pair_coeff      * *
 fix             integr all nve/sphere
 timestep        {DT}
