@@ -278,7 +278,7 @@ def analyse(run_dir, core_radius, core_length, tag=0, n_bins=10, n_sectors=12,
         raise ValueError(f"{run_dir}: the particle dump has {len(frames)} frame(s), needs 2")
     initial, final = positions(frames[0]), positions(frames[-1])
     missing = np.setdiff1d(initial["id"], final["id"])
-    if len(missing) or not np.array_equal(initial["id"], final["id"]):
+    if not np.array_equal(initial["id"], final["id"]):
         if not allow_missing or np.setdiff1d(final["id"], initial["id"]).size:
             raise ValueError(f"{run_dir}: particles were lost between the first and last frame "
                              f"({len(missing)} of the first are missing from the last; "
