@@ -60,6 +60,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "update.h"
 #include "bond_pair_kernel.h"
 #include "bond_step_kernel.h"
+#include "bond_reach_kernel.h"
 #include "bond_linear_formation.h"
 #include "moisture_kernel.h"
 #include "rolling_bond_width_step.h"
@@ -119,6 +120,7 @@ namespace ContactModels {
       absolute_damping(false), tangential_damping(true), forming(false), radii_can_change(false),
       planar(false),
       reach_factor(0.), intact_dt(0.), step_dt(0.), reach_checked_each_step(true),
+      bonds_max_reach(-1.),
       fix_events(NULL), fix_phase(NULL), fix_theta(NULL), fix_water_phase(NULL), softening(false),
       rolling(lmp), ntypes_1(0), fix_broken_pairs(NULL)
     {
@@ -325,6 +327,33 @@ namespace ContactModels {
       reach_checked_each_step = !update_history || radii_can_change;
     }
 
+    // pair_loop bonded's reach bound (bond_reach_kernel.h). At each run's
+    // set-up pass the loop hands over the largest reach of the intact bonds
+    // on its neighbour list (bond_reach of each history line); the run's
+    // bound is the largest over the ranks, as bonds move between them. While
+    // form_bonds forms bonds in the run there is none: a new bond's reach is
+    // unknown to it.
+    double bond_reach(const double *line, int itype, int jtype) const
+    {
+      const TypePair &t = type_pair(itype, jtype);
+      const double tensile = softening ? std::max(t.bond.envelope.tensile_strength, t.tensile_wet)
+                                       : t.bond.envelope.tensile_strength;
+      return -line[history_offset + SlakingBond::SLOT_REF_OVERLAP] + tensile/t.bond.kn;
+    }
+
+    void set_bonds_max_reach(double local_max)
+    {
+      MPI_Allreduce(&local_max, &bonds_max_reach, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (forming) bonds_max_reach = -1.;
+    }
+
+    // this step, on this rank: vmax, rmin over its local and ghost atoms
+    bool reach_checks_proven(double vmax, double rmin) const
+    {
+      return SlakingBond::reach_checks_proven(bonds_max_reach, vmax, update->dt,
+                                              neighbor->contactDistanceFactor - 1., rmin);
+    }
+
     // pair_loop bitwise's path for an intact bond in contact (pair_gran_bonded.h):
     // bonded_intersect's arithmetic on the pair's values, with the surface and
     // normal models' results given (i_forces, j_forces hold the normal force).
@@ -385,7 +414,8 @@ namespace ContactModels {
                          ForceData & i_forces, ForceData & j_forces)
     {
       IntactStep s;
-      if (!step_intact<DIM>(c, delta, rsq, vi, vj, SlakingDEM::reduced_mass(mi, mj), s)) return false;
+      if (!step_intact<DIM, false>(c, delta, rsq, vi, vj, SlakingDEM::reduced_mass(mi, mj), s))
+        return false;
       const SlakingBond::BondStepResult &r = s.result;
       apply<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1], r.ft[2], s.cri, s.crj,
                  i_forces, j_forces);
@@ -406,14 +436,16 @@ namespace ContactModels {
     // meff: the pair's m* (the caller's plain per-atom masses). Returns
     // false as intact_contact_step does, having written nothing; true: the
     // step's forces are in out, the history updated.
-    template<int DIM, bool ROLLS>
+    // PROVEN: reach_checks_proven holds for this step, and the reach checks
+    // are left out (they would pass).
+    template<int DIM, bool ROLLS, bool PROVEN>
     inline __attribute__((always_inline))
     bool intact_bond_step(const IntactPair & c, const double *delta, double rsq,
                           const double *vi, const double *vj, double meff,
                           SlakingBond::PairForces & out)
     {
       IntactStep s;
-      if (!step_intact<DIM>(c, delta, rsq, vi, vj, meff, s)) return false;
+      if (!step_intact<DIM, PROVEN>(c, delta, rsq, vi, vj, meff, s)) return false;
       const SlakingBond::BondStepResult &r = s.result;
       out = SlakingBond::pair_forces<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
                                           r.ft[2], s.cri, s.crj);
@@ -442,7 +474,7 @@ namespace ContactModels {
       double fn_rolling;   // the rolling cap's effective normal force
     };
 
-    template<int DIM>
+    template<int DIM, bool PROVEN>
     inline __attribute__((always_inline))
     bool step_intact(const IntactPair & c, const double *delta, double rsq, const double *vi,
                      const double *vj, double meff, IntactStep & s)
@@ -463,10 +495,12 @@ namespace ContactModels {
       s.k.dt = intact_dt;
 
       s.result = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), s.k);
-      const double gap = overlap < 0. ? -overlap : 0.;
-      if (reach_checked_each_step && !within_reach(hist, t, c.radsum, gap)) return false;
+      if (!PROVEN) {
+        const double gap = overlap < 0. ? -overlap : 0.;
+        if (reach_checked_each_step && !within_reach(hist, t, c.radsum, gap)) return false;
+      }
       if (s.result.state != SlakingBond::BOND_INTACT) return false;
-      if (c.computeflag && !within_reach_next_step(c.radsum, -overlap, s.k.vn, step_dt))
+      if (!PROVEN && c.computeflag && !within_reach_next_step(c.radsum, -overlap, s.k.vn, step_dt))
         return false;
       if (c.update_history)
         for (int d = 0; d < 3; d++) shear[d] = s.result.shear[d];
@@ -503,6 +537,7 @@ namespace ContactModels {
     // change state), the step's, and whether within_reach runs every step
     double intact_dt, step_dt;
     bool reach_checked_each_step;
+    double bonds_max_reach;  // the run's reach bound, -1: none (set_bonds_max_reach)
     SlakingBond::Envelope envelope;
     FixPropertyAtom *fix_events;
     Fix *fix_phase;

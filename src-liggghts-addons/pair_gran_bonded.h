@@ -279,20 +279,66 @@ public:
     require_supported(pg);
     // a time step's pass: forces and history updated, no energy or virial tally
     const bool step = pg->computeflag() && pg->shearupdate() && !pg->evflag;
+    const bool kernels = !bitwise && lean_tables && bond_state_offset >= 0;
+    if (kernels && update->setupflag) scan_bond_reach(pg);
+    const bool proven = step && kernels && reach_checks_proven();
     if (cmodel.cohesionModel.is_planar()) {
-      if (step) pass<2, true>(pg, addflag);
-      else pass<2, false>(pg, addflag);
+      if (proven) pass<2, true, true>(pg, addflag);
+      else if (step) pass<2, true, false>(pg, addflag);
+      else pass<2, false, false>(pg, addflag);
     } else {
-      if (step) pass<3, true>(pg, addflag);
-      else pass<3, false>(pg, addflag);
+      if (proven) pass<3, true, true>(pg, addflag);
+      else if (step) pass<3, true, false>(pg, addflag);
+      else pass<3, false, false>(pg, addflag);
     }
   }
 
 private:
+  // At each run's set-up pass, which sees every bond the run can step: the
+  // largest reach of the intact bonds, for the reach bound (bond_reach_kernel.h)
+  void scan_bond_reach(PairGran * pg)
+  {
+    double max_reach = -1.;
+    if (pg->listgranhistory) {
+      const NeighList * const list = pg->list;
+      const int dnum = pg->dnum();
+      const int * const type = atom->type;
+      for (int ii = 0; ii < list->inum; ii++) {
+        const int i = list->ilist[ii];
+        const int * const jlist = list->firstneigh[i];
+        const double * const hist = pg->listgranhistory->firstdouble[i];
+        for (int jj = 0; jj < list->numneigh[i]; jj++) {
+          const double * const line = &hist[dnum*jj];
+          if (line[bond_state_offset] != SlakingBond::BOND_INTACT) continue;
+          const int j = jlist[jj] & NEIGHMASK;
+          max_reach = std::max(max_reach, cmodel.cohesionModel.bond_reach(line, type[i], type[j]));
+        }
+      }
+    }
+    cmodel.cohesionModel.set_bonds_max_reach(max_reach);
+  }
+
+  // This step, on this rank: whether the reach bound proves that every intact
+  // bond passes its reach checks (one pass over the atoms' speeds and radii).
+  bool reach_checks_proven() const
+  {
+    const int nall = atom->nlocal + atom->nghost;
+    const double * const v = nall ? atom->v[0] : NULL;
+    const double * const radius = atom->radius;
+    double v2max = 0., rmin = 1e300;
+    for (int i = 0; i < nall; i++) {
+      v2max = std::max(v2max, v[3*i]*v[3*i] + v[3*i + 1]*v[3*i + 1] + v[3*i + 2]*v[3*i + 2]);
+      rmin = std::min(rmin, radius[i]);
+    }
+    return cmodel.cohesionModel.reach_checks_proven(std::sqrt(v2max), rmin);
+  }
+
   // One pass over the neighbour list. DIM 2: a planar run (cohesion
   // bond/linear's is_planar()), whose intact bonds take the planar lean paths.
   // STEP: a time step's pass (compute_force), its tests of the pass known.
-  template<int DIM, bool STEP>
+  // PROVEN: a step's pass whose intact bonds are proven to pass their reach
+  // checks (reach_checks_proven): the kernel path leaves them out.
+  template<int DIM, bool STEP, bool PROVEN>
   void pass(PairGran * pg, int addflag)
   {
     double ** const x = atom->x;
@@ -395,7 +441,7 @@ private:
           const double delta[3] = { delx, dely, delz };
           const double mj_plain = rmass[j];
           SlakingBond::PairForces bond;
-          if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS>(
+          if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(
                   c, delta, rsq, vi, v[j], mi*mj_plain/(mi + mj_plain), bond)) {
             // the flags the models set on an intact bond
             if (c.flags)

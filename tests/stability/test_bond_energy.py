@@ -175,3 +175,21 @@ def test_bond_is_never_lost_unseen_by_a_fast_separation(run_liggghts, speed, mov
     else:
         assert b["bs[1]"][-1] + b["bs[2]"][-1] + b["bs[3]"][-1] == 0 and b["bs[6]"][-1] == 1
         assert "compute bond/stats bs: at step 2 intact 0 + broken 0 = 0 (before: 1)" in run.output
+
+
+def test_a_kick_in_the_middle_of_a_run_still_stops_it(run_liggghts):
+    """The step check fires within a run, not only at its set-up. t_mu = 4000 N: reach
+    t_mu/kn = 4e-5 m, the contact distance factor 1.08 covers 8e-5 m. At step 5 fix move
+    starts atom 2 at 300 m/s: that step opens a 2.9e-5 m gap, the bond holds (2,900 N <
+    t_mu), and the next step's 3e-5 m would carry it past 8e-5 m. pair_loop bonded skips
+    the checks only while its reach bound proves them (bond_reach_kernel.h: reach + 4 v dt
+    below the covered distance); at 300 m/s it does not, and the check stops the run."""
+    import bond_scenes as sc
+    script = sc.pair_script(sc.D * 0.999, 10, t_mu=4000.0).replace(
+        "fix mv a2 move linear 0.0 0.0 0.0",
+        "variable kick equal (step>=5)*300\nfix mv a2 move variable NULL NULL NULL v_kick NULL NULL")
+    run = run_liggghts(script, check=False)
+    assert run.returncode != 0
+    message = run.error_message()
+    assert "(gap 2.9e-05 m) separates by 3e-05 m per step and could leave the contact " \
+           "distance (8e-05 m, contact distance factor 1.08)" in message, message
