@@ -147,8 +147,13 @@ target_include_directories(liggghts PRIVATE ${WORK_SRC})
 target_compile_definitions(liggghts PRIVATE LAMMPS_VTK)
 target_compile_options(liggghts PRIVATE -funroll-loops -fstrict-aliasing
                        -Wno-uninitialized -Wno-literal-suffix -Wno-deprecated-declarations)
+# -march=native with fused multiply-adds kept apart (-ffp-contract=off): the same results bit
+# for bit as the portable build. GCC's default contraction would run the 3D block's bonds
+# faster still (0.56 / 0.72 of stock plain, against 0.66 / 0.87), but it rounds otherwise:
+# the bit-for-bit and resume tests then fail (bench/README.md, session 15).
+set(SLAKING_NATIVE_FLAGS -march=native -ffp-contract=off)
 if(SLAKING_NATIVE)
-  target_compile_options(liggghts PRIVATE -march=native)
+  target_compile_options(liggghts PRIVATE ${SLAKING_NATIVE_FLAGS})
 endif()
 # GCC caps the growth that inlining may add to a unit (inline-unit-growth, 40 %). The
 # unit that instantiates every contact law (lammps.cpp) reaches the cap, and then stock's
@@ -194,6 +199,6 @@ if(SLAKING_BENCH_BOND_LIST)
   # -g: source lines for the driver's counts by part (GCC's code is the same without it)
   target_compile_options(bond_list_floor PRIVATE -funroll-loops -fstrict-aliasing -g)
   if(SLAKING_NATIVE)
-    target_compile_options(bond_list_floor PRIVATE -march=native)
+    target_compile_options(bond_list_floor PRIVATE ${SLAKING_NATIVE_FLAGS})
   endif()
 endif()

@@ -60,3 +60,20 @@ def test_tarball_with_wrong_checksum_fails_configure_with_advice(tmp_path):
     assert code != 0
     assert "c18721d9a870c5170f03b91e4f1ffe13335c66ed1f0ff2c64ebd3be91c37867a" in output
     assert "delete it and configure again" in output
+
+
+def _liggghts_flags(tmp_path, *options):
+    code, output = _configure(tmp_path, *options)
+    assert code == 0, output
+    flags = (tmp_path / "build" / "CMakeFiles" / "liggghts.dir" / "flags.make").read_text()
+    return next(line for line in flags.splitlines() if line.startswith("CXX_FLAGS")).split()
+
+
+def test_native_option_adds_march_native_without_fused_multiply_adds(tmp_path):
+    """-DSLAKING_NATIVE=ON compiles for this CPU but keeps a*b + c rounded twice, so the
+    results stay bit for bit those of the portable build (bench/README.md: 3D bond 0.66 of
+    stock plain against 0.77; with fused multiply-adds 0.56, but then rounded otherwise)."""
+    native = _liggghts_flags(tmp_path / "native", "-DSLAKING_NATIVE=ON")
+    assert "-march=native" in native and "-ffp-contract=off" in native
+    portable = _liggghts_flags(tmp_path / "portable")
+    assert "-march=native" not in portable and "-ffp-contract=off" not in portable
