@@ -329,16 +329,13 @@ namespace ContactModels {
 
     // pair_loop bonded's reach bound (bond_reach_kernel.h). At each run's
     // set-up pass the loop hands over the largest reach of the intact bonds
-    // on its neighbour list (bond_reach of each history line); the run's
-    // bound is the largest over the ranks, as bonds move between them. While
-    // form_bonds forms bonds in the run there is none: a new bond's reach is
-    // unknown to it.
+    // on its neighbour list (bond_reach of each history line; water only
+    // weakens, so the dry t_mu bounds it); the run's bound is the largest
+    // over the ranks, as bonds move between them. While form_bonds forms
+    // bonds in the run there is none: a new bond's reach is unknown to it.
     double bond_reach(const double *line, int itype, int jtype) const
     {
-      const TypePair &t = type_pair(itype, jtype);
-      const double tensile = softening ? std::max(t.bond.envelope.tensile_strength, t.tensile_wet)
-                                       : t.bond.envelope.tensile_strength;
-      return -line[history_offset + SlakingBond::SLOT_REF_OVERLAP] + tensile/t.bond.kn;
+      return reach(&line[history_offset], type_pair(itype, jtype));
     }
 
     void set_bonds_max_reach(double local_max)
@@ -757,34 +754,41 @@ namespace ContactModels {
     // changes within a run. A bond that can open more than half the radius
     // sum (huge t_mu/kn, not registered in full) is fine while its actual gap
     // stays below half the covered distance; check_step guards every step.
+    // the gap an intact bond can open before it breaks: its reference gap plus t_mu/kn
+    static double reach(const double *hist, const TypePair &t)
+    {
+      return -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
+    }
+
     bool within_reach(const double *hist, const TypePair &t, double radsum, double gap) const
     {
-      const double reach = -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
+      const double bond_can_open = reach(hist, t);
       const double covered = (neighbor->contactDistanceFactor - 1.)*radsum;
-      return reach < covered || (reach > 0.5*radsum && gap < 0.5*covered);
+      return bond_can_open < covered || (bond_can_open > 0.5*radsum && gap < 0.5*covered);
     }
 
     void check_reach(const SurfacesCloseData & d, const double *hist, const TypePair &t, double gap)
     {
       if (within_reach(hist, t, d.radsum, gap)) return;
-      const double reach = -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
+      const double bond_can_open = reach(hist, t);
       const double cdf = neighbor->contactDistanceFactor;
       const double covered = (cdf - 1.)*d.radsum;
       char msg[512];
-      if (reach > 0.5*d.radsum) {
+      if (bond_can_open > 0.5*d.radsum) {
         snprintf(msg, sizeof(msg), "cohesion bond/linear: the intact bond between atoms %d and "
                  "%d has opened a gap of %g m, half of the %g m the contact distance factor %g "
                  "covers for these radii; it would break only at a gap of %g m (reference gap + "
                  "t_mu/kn). Set 'neigh_modify contact_distance_factor %g' (or larger), or lower "
                  "bondTensileStrength.", atom->tag[d.i], atom->tag[d.j], gap, covered,
-                 cdf, reach, 1. + 4.*gap/d.radsum);
+                 cdf, bond_can_open, 1. + 4.*gap/d.radsum);
         error->one(FLERR, msg);
       }
       snprintf(msg, sizeof(msg), "cohesion bond/linear: the bond between atoms %d and %d can "
                "open a gap of %g m before it breaks (reference gap + t_mu/kn), but the contact "
                "distance factor %g covers only %g m for these radii. Set 'neigh_modify "
                "contact_distance_factor %g' (or larger) before the run.",
-               atom->tag[d.i], atom->tag[d.j], reach, cdf, covered, 1. + 2.*reach/d.radsum);
+               atom->tag[d.i], atom->tag[d.j], bond_can_open, cdf, covered,
+               1. + 2.*bond_can_open/d.radsum);
       error->one(FLERR, msg);
     }
 
