@@ -24,6 +24,17 @@
 
 namespace SlakingBond {
 
+// What an intact bond's step reads of its two atoms, its history apart: the
+// kinematics at its contact point and the contact point's distance from each
+// centre. pair_loop bonded fills these for all of an atom's bonds before any
+// of them steps (cohesion bond/linear's intact_kinematics): a bond's square
+// root and division then overlap with the other bonds' work instead of
+// lengthening its own chain of dependent operations.
+struct PairContact {
+  BondKinematics k;
+  double cri, crj;
+};
+
 // The contact point of a pair at distance r (overlap = radi + radj - r, < 0
 // a gap): en, vn and vt at the contact point into k, and cri, crj.
 template<int DIM>

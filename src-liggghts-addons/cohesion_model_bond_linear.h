@@ -410,15 +410,17 @@ namespace ContactModels {
                          const double *vi, const double *vj, double mi, double mj,
                          ForceData & i_forces, ForceData & j_forces)
     {
+      SlakingBond::PairContact pc;
+      intact_kinematics<DIM>(c.type_pair, delta, rsq, c.radi, c.radj, vi, vj, c.omega_i,
+                             c.omega_j, SlakingDEM::reduced_mass(mi, mj), pc);
       IntactStep s;
-      if (!step_intact<DIM, false>(c, delta, rsq, vi, vj, SlakingDEM::reduced_mass(mi, mj), s))
-        return false;
+      if (!step_intact<DIM, false>(c, pc, s)) return false;
       const SlakingBond::BondStepResult &r = s.result;
-      apply<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1], r.ft[2], s.cri, s.crj,
+      apply<DIM>(pc.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1], r.ft[2], pc.cri, pc.crj,
                  i_forces, j_forces);
       if (ROLLS)
         rolling.step<false, DIM>(c.type_pair, c.radi, c.radj, c.update_history, intact_dt,
-                                 c.history, 1., s.k.en, s.fn_rolling, c.omega_i, c.omega_j,
+                                 c.history, 1., pc.k.en, s.fn_rolling, c.omega_i, c.omega_j,
                                  i_forces, j_forces);
       return true;
     }
@@ -433,23 +435,22 @@ namespace ContactModels {
     // meff: the pair's m* (the caller's plain per-atom masses). Returns
     // false as intact_contact_step does, having written nothing; true: the
     // step's forces are in out, the history updated.
-    // PROVEN: reach_checks_proven holds for this step, and the reach checks
-    // are left out (they would pass).
+    // pc: the pair's intact_kinematics. PROVEN: reach_checks_proven holds for
+    // this step, and the reach checks are left out (they would pass).
     template<int DIM, bool ROLLS, bool PROVEN>
     inline __attribute__((always_inline))
-    bool intact_bond_step(const IntactPair & c, const double *delta, double rsq,
-                          const double *vi, const double *vj, double meff,
+    bool intact_bond_step(const IntactPair & c, const SlakingBond::PairContact & pc,
                           SlakingBond::PairForces & out)
     {
       IntactStep s;
-      if (!step_intact<DIM, PROVEN>(c, delta, rsq, vi, vj, meff, s)) return false;
+      if (!step_intact<DIM, PROVEN>(c, pc, s)) return false;
       const SlakingBond::BondStepResult &r = s.result;
-      out = SlakingBond::pair_forces<DIM>(s.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
-                                          r.ft[2], s.cri, s.crj);
+      out = SlakingBond::pair_forces<DIM>(pc.k.en, r.fn_elastic + r.fn_damping, r.ft[0], r.ft[1],
+                                          r.ft[2], pc.cri, pc.crj);
       if (ROLLS) {
         double moment[3];
         rolling.moment_step<false, DIM>(c.type_pair, c.radi, c.radj, c.update_history,
-                                        intact_dt, c.history, s.k.en, s.fn_rolling, c.omega_i,
+                                        intact_dt, c.history, pc.k.en, s.fn_rolling, c.omega_i,
                                         c.omega_j, moment);
         for (int d = DIM == 2 ? 2 : 0; d < 3; d++) {
           out.torque_i[d] -= moment[d];
@@ -459,45 +460,55 @@ namespace ContactModels {
       return true;
     }
 
+    // The first half of an intact bond's step, what its history does not
+    // enter: its kinematics (pair_kinematics) and its damping. delta = x_i -
+    // x_j, rsq its square; meff: the pair's m*.
+    template<int DIM>
+    inline __attribute__((always_inline))
+    void intact_kinematics(int type_pair, const double *delta, double rsq, double radi,
+                           double radj, const double *vi, const double *vj, const double *wi,
+                           const double *wj, double meff, SlakingBond::PairContact & pc) const
+    {
+      const double r_dist = std::sqrt(rsq);
+      SlakingBond::pair_kinematics<DIM>(delta, r_dist, radi + radj - r_dist, radi, radj, vi, vj,
+                                        wi, wj, pc.k, pc.cri, pc.crj);
+      const TypePair &t = type_pairs[type_pair];
+      const double damping_mass = absolute_damping ? 1. : meff;
+      pc.k.gamma_n = damping_mass*t.gamma_n;
+      pc.k.gamma_t = damping_mass*t.gamma_t;
+      pc.k.dt = intact_dt;
+    }
+
   private:
-    // An intact bond's step on its pair's values, in contact or at a gap (the
-    // two paths above): its kinematics, bond_step, the reach checks, and the
-    // spring and normal force written to the history line. false: the step
-    // needs the models' path (a break or a failing check), nothing written.
+    // The second half of an intact bond's step, on its pair's intact_kinematics
+    // pc, in contact or at a gap (the two paths above): bond_step, the reach
+    // checks, and the spring and normal force written to the history line.
+    // false: the step needs the models' path (a break or a failing check),
+    // nothing written.
     struct IntactStep {
       SlakingBond::BondStepResult result;
-      SlakingBond::BondKinematics k;
-      double cri, crj;     // the contact point from each centre
       double fn_rolling;   // the rolling cap's effective normal force
     };
 
     template<int DIM, bool PROVEN>
     inline __attribute__((always_inline))
-    bool step_intact(const IntactPair & c, const double *delta, double rsq, const double *vi,
-                     const double *vj, double meff, IntactStep & s)
+    bool step_intact(const IntactPair & c, const SlakingBond::PairContact & pc, IntactStep & s)
     {
       double * const hist = &c.history[history_offset];
       double * const shear = &c.history[shear_offset];
-      const double r_dist = std::sqrt(rsq);
-      const double overlap = c.radsum - r_dist;
+      const double overlap = pc.k.overlap;
       const TypePair &t = type_pairs[c.type_pair];
       SlakingBond::BondParams wet;
       if (softening) soften(t, c.i, c.j, hist, wet);
       const SlakingBond::BondParams &bond = softening ? wet : t.bond;
-      SlakingBond::pair_kinematics<DIM>(delta, r_dist, overlap, c.radi, c.radj, vi, vj,
-                                        c.omega_i, c.omega_j, s.k, s.cri, s.crj);
-      const double damping_mass = absolute_damping ? 1. : meff;
-      s.k.gamma_n = damping_mass*t.gamma_n;
-      s.k.gamma_t = damping_mass*t.gamma_t;
-      s.k.dt = intact_dt;
 
-      s.result = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), s.k);
+      s.result = SlakingBond::bond_step<DIM>(bond, memory(hist, shear), pc.k);
       if (!PROVEN) {
         const double gap = overlap < 0. ? -overlap : 0.;
         if (reach_checked_each_step && !within_reach(hist, t, c.radsum, gap)) return false;
       }
       if (s.result.state != SlakingBond::BOND_INTACT) return false;
-      if (!PROVEN && c.computeflag && !within_reach_next_step(c.radsum, -overlap, s.k.vn, step_dt))
+      if (!PROVEN && c.computeflag && !within_reach_next_step(c.radsum, -overlap, pc.k.vn, step_dt))
         return false;
       if (c.update_history)
         for (int d = 0; d < 3; d++) shear[d] = s.result.shear[d];

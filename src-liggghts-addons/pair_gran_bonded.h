@@ -213,6 +213,8 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   SurfacesIntersectData sidata;
   ForceData i_forces, j_forces;
   std::vector<BondedNormalModel::Coefficients> normal_coefficients;  // (ntypes+1)^2
+  // the intact_kinematics of one atom's bonds, by neighbour (the kernel path)
+  std::vector<SlakingBond::PairContact> bond_contacts;
   int ntypes_1;
   int bond_state_offset;
   // the lean paths index every model's type-pair table by one row, and the
@@ -390,6 +392,7 @@ private:
     // intact bonds take the bond kernels' path (intact_bond_step), in contact
     // and at a gap, unless stock's arithmetic is asked for
     const bool kernel_bonds = lean && !bitwise && plain_masses;
+    const bool staged = DIM == 3 && kernel_bonds;
 
     cmodel.beginPass(sidata, i_forces, j_forces);
     cmodel.cohesionModel.begin_intact_pass(update_history);
@@ -418,6 +421,28 @@ private:
       sidata.i = i;
       sidata.radi = radi;
 
+      // 3D: the first half of the kernel path's step for all of i's intact
+      // bonds (intact_kinematics) before the second halves below; the bonds'
+      // square roots and divisions then overlap with one another (3D block:
+      // loop time -12 % bond, -15 % paper's law). The planar step is short
+      // and its neighbour lists hold more pairs apart: there it cost 8 %.
+      if (staged) {
+        if ((int)bond_contacts.size() < jnum) bond_contacts.resize(jnum);
+        for (int jj = 0; jj < jnum; jj++) {
+          const int j = jlist[jj] & NEIGHMASK;
+          const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
+          const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
+          const double radj = radius[j];
+          const double radsum = radi + radj;
+          if (!(rsq < radsum*radsum) && !(rsq < contact_distance_sq*radsum*radsum)) continue;
+          if (all_contact_hist[dnum*jj + bond_state_offset] != SlakingBond::BOND_INTACT) continue;
+          const double mj = rmass[j];
+          cmodel.cohesionModel.template intact_kinematics<DIM>(
+              itype_row + type[j], delta, rsq, radi, radj, vi, v[j], wi, omega[j],
+              mi*mj/(mi + mj), bond_contacts[jj]);
+        }
+      }
+
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const double delx = xtmp - x[j][0];
@@ -438,11 +463,17 @@ private:
           set_pair(c, i, j, itype_row + jtype, radi, radj, radsum, line,
                    contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
                    wi, omega[j]);
-          const double delta[3] = { delx, dely, delz };
-          const double mj_plain = rmass[j];
+          SlakingBond::PairContact unstaged;
+          if (!staged) {
+            const double delta[3] = { delx, dely, delz };
+            const double mj = rmass[j];
+            cmodel.cohesionModel.template intact_kinematics<DIM>(
+                c.type_pair, delta, rsq, radi, radj, vi, v[j], wi, omega[j], mi*mj/(mi + mj),
+                unstaged);
+          }
           SlakingBond::PairForces bond;
           if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(
-                  c, delta, rsq, vi, v[j], mi*mj_plain/(mi + mj_plain), bond)) {
+                  c, staged ? bond_contacts[jj] : unstaged, bond)) {
             // the flags the models set on an intact bond
             if (c.flags)
               *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
