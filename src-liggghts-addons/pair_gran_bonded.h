@@ -213,7 +213,7 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   SurfacesIntersectData sidata;
   ForceData i_forces, j_forces;
   std::vector<BondedNormalModel::Coefficients> normal_coefficients;  // (ntypes+1)^2
-  // An atom's neighbour on the 3D kernel path (pass): j and its bond's
+  // An atom's neighbour on the kernel path (pass): j and its bond's
   // intact_kinematics, or j = -1 when the neighbour is not an intact bond
   // within the contact distance.
   struct StagedBond {
@@ -405,7 +405,6 @@ private:
     // intact bonds take the bond kernels' path (intact_bond_step), in contact
     // and at a gap, unless stock's arithmetic is asked for
     const bool kernel_bonds = lean && !bitwise && plain_masses;
-    const bool staged = DIM == 3 && kernel_bonds;
 
     cmodel.beginPass(sidata, i_forces, j_forces);
     cmodel.cohesionModel.begin_intact_pass(update_history);
@@ -434,15 +433,15 @@ private:
       sidata.i = i;
       sidata.radi = radi;
 
-      // 3D: the first half of the kernel path's step for all of i's intact
-      // bonds (intact_kinematics) before the second halves below; the bonds'
-      // square roots and divisions then overlap with one another. The planar
-      // step is short and its neighbour lists hold more pairs apart: there
-      // the second pass over the list cost more than it saved.
-      StagedBond * const staged_bond = staged ? staged_bonds_for(jnum) : NULL;
-      if (staged)
+      // The kernel path in two halves: first, for all of i's intact bonds,
+      // what their histories do not enter (intact_kinematics), then each
+      // bond's step on its history. The bonds' square roots and divisions
+      // then overlap with one another instead of lengthening each step's
+      // chain of dependent operations (docs/pair_loop.txt).
+      StagedBond * const staged = kernel_bonds ? staged_bonds_for(jnum) : NULL;
+      if (kernel_bonds)
         for (int jj = 0; jj < jnum; jj++) {
-          StagedBond & b = staged_bond[jj];
+          StagedBond & b = staged[jj];
           b.j = -1;
           const int j = jlist[jj] & NEIGHMASK;
           const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
@@ -460,22 +459,29 @@ private:
         }
 
       for (int jj = 0; jj < jnum; jj++) {
-        if (staged && staged_bond[jj].j >= 0) {
-          const StagedBond & b = staged_bond[jj];
+        if (kernel_bonds && staged[jj].j >= 0) {
+          const StagedBond & b = staged[jj];
           const int j = b.j;
           const double radj = radius[j];
           IntactPair c;
           set_pair(c, i, j, itype_row + type[j], radi, radj, radi + radj, &all_contact_hist[dnum*jj],
                    contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
                    wi, omega[j]);
-          double delta[3] = { 0., 0., 0. };  // the virial's, in passes that tally
-          if (tally)
-            for (int d = 0; d < 3; d++) delta[d] = x[i][d] - x[j][d];
-          if (kernel_bond<DIM, PROVEN>(c, b.contact, b.touching, computeflag, fi_sum, ti_sum, f,
-                                       torque, j < j_added_below, tally ? delta : NULL, pg,
-                                       nlocal, newton_pair))
+          SlakingBond::PairForces bond;
+          if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, b.contact, bond)) {
+            // the flags the models set on an intact bond
+            if (c.flags)
+              *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
+                          (b.touching ? CONTACT_TANGENTIAL_MODEL : 0) |
+                          (ROLLS ? CONTACT_ROLLING_MODEL : 0);
+            if (computeflag) add_bond<DIM>(fi_sum, ti_sum, f[j], torque[j], j < j_added_below, bond);
+            if (tally)
+              pg->ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, bond.force[0], bond.force[1],
+                               bond.force[2], xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2]);
             continue;
-          // a break or a failing check: the models' path below
+          }
+          // a break or a failing check: the models' path below (the lean
+          // paths are the models' arithmetic: they would fail alike)
         }
         const int j = jlist[jj] & NEIGHMASK;
         const double delx = xtmp - x[j][0];
@@ -491,23 +497,6 @@ private:
         const int jtype = type[j];
         double * const line = lean ? &all_contact_hist[dnum*jj] : NULL;
         const bool intact = lean && line[bond_state_offset] == SlakingBond::BOND_INTACT;
-        if (intact && kernel_bonds && !staged) {
-          IntactPair c;
-          set_pair(c, i, j, itype_row + jtype, radi, radj, radsum, line,
-                   contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
-                   wi, omega[j]);
-          const double delta[3] = { delx, dely, delz };
-          const double mj = rmass[j];
-          SlakingBond::PairContact pc;
-          cmodel.cohesionModel.template intact_kinematics<DIM>(
-              c.type_pair, delta, rsq, radi, radj, vi, v[j], wi, omega[j], mi*mj/(mi + mj), pc);
-          if (kernel_bond<DIM, PROVEN>(c, pc, touching, computeflag, fi_sum, ti_sum, f, torque,
-                                       j < j_added_below, tally ? delta : NULL, pg, nlocal,
-                                       newton_pair))
-            continue;
-          // a break or a failing check: the models' path below (the lean
-          // paths are the models' arithmetic: they would fail alike)
-        }
         // the bitwise lean paths: intact bonds that the kernels do not take
         const bool lean_intact = intact && !kernel_bonds;
         double r = 0., rinv = 0., mj = 0., meff = 0.;
@@ -757,31 +746,6 @@ private:
       ti[1] += forces.delta_torque[1];
     }
     ti[2] += forces.delta_torque[2];
-  }
-
-  // An intact bond's step on the kernel path (intact_bond_step on its
-  // intact_kinematics pc) and, when it steps, the flags the models set on an
-  // intact bond and its forces added (add_bond); delta: x_i - x_j for the
-  // virial in passes that tally, else NULL. false: nothing written, the
-  // models' path takes the pair (a break or a failing check).
-  template<int DIM, bool PROVEN>
-  inline __attribute__((always_inline))
-  bool kernel_bond(const IntactPair & c, const SlakingBond::PairContact & pc, bool touching,
-                   bool computeflag, double * const fi_sum, double * const ti_sum, double ** const f,
-                   double ** const torque, bool add_j, const double *delta, PairGran * pg,
-                   int nlocal, int newton_pair)
-  {
-    SlakingBond::PairForces bond;
-    if (!cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, pc, bond))
-      return false;
-    if (c.flags)
-      *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
-                  (touching ? CONTACT_TANGENTIAL_MODEL : 0) | (ROLLS ? CONTACT_ROLLING_MODEL : 0);
-    if (computeflag) add_bond<DIM>(fi_sum, ti_sum, f[c.j], torque[c.j], add_j, bond);
-    if (delta)
-      pg->ev_tally_xyz(c.i, c.j, nlocal, newton_pair, 0.0, 0.0, bond.force[0], bond.force[1],
-                       bond.force[2], delta[0], delta[1], delta[2]);
-    return true;
   }
 
   // A bond kernel's forces (intact_bond_step): on i, and on j unless j's
