@@ -426,17 +426,17 @@ namespace ContactModels {
     }
 
     // pair_loop bonded's path for an intact bond, in contact or at a gap: the
-    // bond's whole step on the pure kernels (bond_pair_kernel.h), as the bond
-    // law defines it, in one arithmetic for both: the normal force is
-    // kn*(overlap - ref_overlap) - gamma_n*vn, the shear force the spring's
-    // and its damping, and the rolling moment's torque is folded into
-    // out's torques. Not bit for bit the models' path, which adds Hooke's
+    // bond's step on the pure kernels (bond_pair_kernel.h) after its
+    // intact_kinematics pc (the pair's m*: the caller's plain per-atom
+    // masses), as the bond law defines it, in one arithmetic for both: the
+    // normal force is kn*(overlap - ref_overlap) - gamma_n*vn, the shear force
+    // the spring's and its damping, and the rolling moment's torque is folded
+    // into out's torques. Not bit for bit the models' path, which adds Hooke's
     // kn*overlap and the bond's -kn*ref_overlap apart (pair_loop bitwise is).
-    // meff: the pair's m* (the caller's plain per-atom masses). Returns
-    // false as intact_contact_step does, having written nothing; true: the
-    // step's forces are in out, the history updated.
-    // pc: the pair's intact_kinematics. PROVEN: reach_checks_proven holds for
-    // this step, and the reach checks are left out (they would pass).
+    // Returns false as intact_contact_step does, having written nothing; true:
+    // the step's forces are in out, the history updated. PROVEN:
+    // reach_checks_proven holds for this step, and the reach checks are left
+    // out (they would pass).
     template<int DIM, bool ROLLS, bool PROVEN>
     inline __attribute__((always_inline))
     bool intact_bond_step(const IntactPair & c, const SlakingBond::PairContact & pc,

@@ -19,9 +19,10 @@
     layout, the settings, the checks and the restart format are the same.
     Unbonded and broken contacts are evaluated by the models' code. An
     intact bond, with 'bonded', takes the bond kernels' path (cohesion
-    bond/linear's intact_bond_step on bond_pair_kernel.h): the same physics
-    in fewer operations, which differ from the models' in the last bit on a
-    bond formed at a gap. With 'bitwise' it takes the lean paths
+    bond/linear's intact_bond_step on bond_pair_kernel.h, after the
+    kinematics of all of the atom's bonds): the same physics in fewer
+    operations, which differ from the models' in the last bit on a bond
+    formed at a gap. With 'bitwise' it takes the lean paths
     (intact_contact, intact_gap): the models' operations in their order on
     the pair's values, without the set-up structs and the models' per-contact
     look-ups, bit for bit stock's (tests/styles/pair_loop/). Either falls back
