@@ -215,9 +215,10 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   ForceData i_forces, j_forces;
   std::vector<BondedNormalModel::Coefficients> normal_coefficients;  // (ntypes+1)^2
   // An atom's neighbour on the kernel path (pass): j and its bond's
-  // intact_kinematics, or j = -1 when the neighbour is not an intact bond
-  // within the contact distance.
+  // intact_kinematics, or what else the neighbour is.
   struct StagedBond {
+    enum { BEYOND = -2,   // beyond the contact distance
+           OTHER = -1 };  // within it, not an intact bond: the models' or lean paths
     SlakingBond::PairContact contact;
     int j;
     bool touching;
@@ -443,14 +444,15 @@ private:
       if (kernel_bonds)
         for (int jj = 0; jj < jnum; jj++) {
           StagedBond & b = staged[jj];
-          b.j = -1;
           const int j = jlist[jj] & NEIGHMASK;
           const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
           const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
           const double radj = radius[j];
           const double radsum = radi + radj;
           b.touching = rsq < radsum*radsum;
+          b.j = StagedBond::BEYOND;
           if (!b.touching && !(rsq < contact_distance_sq*radsum*radsum)) continue;
+          b.j = StagedBond::OTHER;
           if (all_contact_hist[dnum*jj + bond_state_offset] != SlakingBond::BOND_INTACT) continue;
           b.j = j;
           const double mj = rmass[j];
@@ -460,6 +462,8 @@ private:
         }
 
       for (int jj = 0; jj < jnum; jj++) {
+        // beyond the contact distance no model is called: nothing to set up
+        if (kernel_bonds && staged[jj].j == StagedBond::BEYOND) continue;
         if (kernel_bonds && staged[jj].j >= 0) {
           const StagedBond & b = staged[jj];
           const int j = b.j;
