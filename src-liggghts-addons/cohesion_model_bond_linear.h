@@ -758,6 +758,12 @@ namespace ContactModels {
                                                                         atom->ntypes)] += 1.;
     }
 
+    // The gap an intact bond can open before it breaks: its reference gap plus t_mu/kn.
+    static double reach(const double *hist, const TypePair &t)
+    {
+      return -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
+    }
+
     // An intact bond must stay within the contact distance until it breaks,
     // or its history (the bond) would vanish uncounted. Checked when it forms,
     // at each run's setup, and every step while a fix varies radii (the
@@ -765,12 +771,6 @@ namespace ContactModels {
     // changes within a run. A bond that can open more than half the radius
     // sum (huge t_mu/kn, not registered in full) is fine while its actual gap
     // stays below half the covered distance; check_step guards every step.
-    // the gap an intact bond can open before it breaks: its reference gap plus t_mu/kn
-    static double reach(const double *hist, const TypePair &t)
-    {
-      return -hist[SlakingBond::SLOT_REF_OVERLAP] + t.tensile_reach;
-    }
-
     bool within_reach(const double *hist, const TypePair &t, double radsum, double gap) const
     {
       const double bond_can_open = reach(hist, t);
