@@ -451,7 +451,9 @@ private:
           const double radsum = radi + radj;
           b.touching = rsq < radsum*radsum;
           b.j = StagedBond::BEYOND;
-          if (!b.touching && !(rsq < contact_distance_sq*radsum*radsum)) continue;
+          // both tests, one branch: pairs touching and at a gap mix in no order
+          // that a predictor learns (bench/README.md)
+          if (!(b.touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
           b.j = StagedBond::OTHER;
           if (all_contact_hist[dnum*jj + bond_state_offset] != SlakingBond::BOND_INTACT) continue;
           b.j = j;
@@ -497,7 +499,7 @@ private:
         const double radsum = radi + radj;
         const bool touching = rsq < radsum*radsum;
         // beyond the contact distance no model is called: nothing to set up
-        if (!touching && !(rsq < contact_distance_sq*radsum*radsum)) continue;
+        if (!(touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
 
         const int jtype = type[j];
         double * const line = lean ? &all_contact_hist[dnum*jj] : NULL;
