@@ -214,16 +214,16 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   SurfacesIntersectData sidata;
   ForceData i_forces, j_forces;
   std::vector<BondedNormalModel::Coefficients> normal_coefficients;  // (ntypes+1)^2
-  // An atom's neighbour on the kernel path (pass): j and its bond's
-  // intact_kinematics, or what else the neighbour is.
+  // An atom's neighbour within the contact distance, on the kernel path
+  // (pass): its entry jj, and j and its bond's intact_kinematics if it is an
+  // intact bond.
   struct StagedBond {
-    enum { BEYOND = -2,   // beyond the contact distance
-           OTHER = -1 };  // within it, not an intact bond: the models' or lean paths
+    enum { OTHER = -1 };  // not an intact bond: the models' or lean paths
     SlakingBond::PairContact contact;
-    int j;
+    int jj, j;
     bool touching;
   };
-  std::vector<StagedBond> staged_bonds;  // by neighbour, for one atom at a time
+  std::vector<StagedBond> staged_bonds;  // in neighbour order, for one atom at a time
 
   StagedBond * staged_bonds_for(int jnum)
   {
@@ -439,21 +439,25 @@ private:
       // what their histories do not enter (intact_kinematics), then each
       // bond's step on its history. The bonds' square roots and divisions
       // then overlap with one another instead of lengthening each step's
-      // chain of dependent operations (docs/pair_loop.txt).
+      // chain of dependent operations (docs/pair_loop.txt). The first half
+      // lists the neighbours within the contact distance, in order; the
+      // second visits only those.
       StagedBond * const staged = kernel_bonds ? staged_bonds_for(jnum) : NULL;
+      int nwithin = 0;
       if (kernel_bonds)
         for (int jj = 0; jj < jnum; jj++) {
-          StagedBond & b = staged[jj];
+          StagedBond & b = staged[nwithin];
           const int j = jlist[jj] & NEIGHMASK;
           const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
           const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
           const double radj = radius[j];
           const double radsum = radi + radj;
           b.touching = rsq < radsum*radsum;
-          b.j = StagedBond::BEYOND;
           // both tests, one branch: pairs touching and at a gap mix in no order
           // that a predictor learns (bench/README.md)
           if (!(b.touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
+          nwithin++;
+          b.jj = jj;
           b.j = StagedBond::OTHER;
           if (all_contact_hist[dnum*jj + bond_state_offset] != SlakingBond::BOND_INTACT) continue;
           b.j = j;
@@ -463,11 +467,11 @@ private:
               mi*mj/(mi + mj), b.contact);
         }
 
-      for (int jj = 0; jj < jnum; jj++) {
-        // beyond the contact distance no model is called: nothing to set up
-        if (kernel_bonds && staged[jj].j == StagedBond::BEYOND) continue;
-        if (kernel_bonds && staged[jj].j >= 0) {
-          const StagedBond & b = staged[jj];
+      const int nvisit = kernel_bonds ? nwithin : jnum;
+      for (int visit = 0; visit < nvisit; visit++) {
+        const int jj = kernel_bonds ? staged[visit].jj : visit;
+        if (kernel_bonds && staged[visit].j >= 0) {
+          const StagedBond & b = staged[visit];
           const int j = b.j;
           const double radj = radius[j];
           IntactPair c;
