@@ -456,10 +456,20 @@ private:
           // both tests, one branch: pairs touching and at a gap mix in no order
           // that a predictor learns (bench/README.md)
           if (!(b.touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
+          double * const line = &all_contact_hist[dnum*jj];
+          const bool intact = line[bond_state_offset] == SlakingBond::BOND_INTACT;
+          if (!intact && !b.touching && no_bond_forms) {
+            // unbonded or broken, apart: no force, so its place among i's sums
+            // does not matter; the models' surfacesClose as below, here
+            sidata.contact_flags = contact_flags ? &contact_flags[jj] : NULL;
+            sidata.contact_history = line;
+            cmodel.surfacesClose(sidata, i_forces, j_forces);
+            continue;
+          }
           nwithin++;
           b.jj = jj;
           b.j = StagedBond::OTHER;
-          if (all_contact_hist[dnum*jj + bond_state_offset] != SlakingBond::BOND_INTACT) continue;
+          if (!intact) continue;
           b.j = j;
           const double mj = rmass[j];
           cmodel.cohesionModel.template intact_kinematics<DIM>(
