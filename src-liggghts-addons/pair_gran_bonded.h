@@ -40,6 +40,7 @@
 #define PAIR_GRAN_BONDED_H_
 
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -232,6 +233,7 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   }
   int ntypes_1;
   int bond_state_offset;
+  int shear_offset, rolling_moment_offset;  // -1: no such slots
   // the lean paths index every model's type-pair table by one row, and the
   // rolling of an intact bond is known from ROLLING (set at each run's init)
   bool lean_tables;
@@ -242,7 +244,8 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
 
 public:
   BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise) :
-    Pointers(lmp), cmodel(lmp, parent), ntypes_1(0), bond_state_offset(-1), lean_tables(false),
+    Pointers(lmp), cmodel(lmp, parent), ntypes_1(0), bond_state_offset(-1), shear_offset(-1),
+    rolling_moment_offset(-1), lean_tables(false),
     bitwise(bitwise) {}
 
   int64_t hashcode() { return Style::HASHCODE; }
@@ -265,6 +268,8 @@ public:
     cmodel.normalModel.gather(normal_coefficients, ntypes);
     ntypes_1 = ntypes + 1;
     bond_state_offset = cmodel.get_history_offset(SlakingNames::HISTORY_BOND_STATE);
+    shear_offset = cmodel.get_history_offset(SlakingNames::HISTORY_SHEAR);
+    rolling_moment_offset = ROLLS ? cmodel.get_history_offset(SlakingNames::HISTORY_ROLLING_MOMENT) : -1;
     lean_tables = cmodel.cohesionModel.type_pairs_have_stride(ntypes_1) &&
                   cmodel.cohesionModel.rolls() == ROLLS;
   }
@@ -460,8 +465,11 @@ private:
           const bool intact = line[bond_state_offset] == SlakingBond::BOND_INTACT;
           if (!intact && !b.touching && no_bond_forms) {
             // unbonded or broken, apart: no force, so its place among i's sums
-            // does not matter; the models' surfacesClose as below, here
-            sidata.contact_flags = contact_flags ? &contact_flags[jj] : NULL;
+            // does not matter; the models' surfacesClose as below, here,
+            // unless it would write what the pair already holds
+            int * const flags = contact_flags ? &contact_flags[jj] : NULL;
+            if (closed(flags, line)) continue;
+            sidata.contact_flags = flags;
             sidata.contact_history = line;
             cmodel.surfacesClose(sidata, i_forces, j_forces);
             continue;
@@ -625,6 +633,24 @@ private:
     cmodel.endPass(sidata, i_forces, j_forces);
     if (local_pass) pg->cpl_pair_finalize();
   }
+
+  // An unbonded or broken pair apart that its models' surfacesClose already
+  // closed: only the normal model's flag set, the shear spring zero and the
+  // rolling moment +0. surfacesClose would write just that again (the
+  // normal model sets its flag, cohesion, tangential and rolling clear
+  // theirs, the tangential model zeroes a non-zero spring, the rolling model
+  // writes +0 to the moment).
+  bool closed(const int *flags, const double *line) const
+  {
+    if (!flags || *flags != CONTACT_NORMAL_MODEL || shear_offset < 0) return false;
+    const double * const shear = &line[shear_offset];
+    if (shear[0] != 0. || shear[1] != 0. || shear[2] != 0.) return false;
+    if (!ROLLS) return true;
+    const double * const moment = &line[rolling_moment_offset];
+    return positive_zero(moment[0]) && positive_zero(moment[1]) && positive_zero(moment[2]);
+  }
+
+  static bool positive_zero(double v) { return v == 0. && !std::signbit(v); }
 
   // An intact bond in contact, c's pair and normal given: the surface model's
   // kinematics (SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect), the normal
