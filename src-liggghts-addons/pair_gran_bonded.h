@@ -215,9 +215,8 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   SurfacesIntersectData sidata;
   ForceData i_forces, j_forces;
   std::vector<BondedNormalModel::Coefficients> normal_coefficients;  // (ntypes+1)^2
-  // An atom's neighbour within the contact distance, on the kernel path
-  // (pass): its entry jj, and j and its bond's intact_kinematics if it is an
-  // intact bond.
+  // An atom's neighbour that the kernel path's second half visits (pass): its
+  // entry jj, and j and its bond's intact_kinematics if it is an intact bond.
   struct StagedBond {
     enum { OTHER = -1 };  // not an intact bond: the models' or lean paths
     SlakingBond::PairContact contact;
@@ -445,8 +444,8 @@ private:
       // bond's step on its history. The bonds' square roots and divisions
       // then overlap with one another instead of lengthening each step's
       // chain of dependent operations (docs/pair_loop.txt). The first half
-      // lists the neighbours within the contact distance, in order; the
-      // second visits only those.
+      // also skips the pairs beyond the contact distance and closes the
+      // unbonded pairs apart, and lists the rest, in order, for the second.
       StagedBond * const staged = kernel_bonds ? staged_bonds_for(jnum) : NULL;
       int nwithin = 0;
       if (kernel_bonds)
