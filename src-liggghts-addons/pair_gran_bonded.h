@@ -452,11 +452,8 @@ private:
         for (int jj = 0; jj < jnum; jj++) {
           StagedBond & b = staged[nwithin];
           const int j = jlist[jj] & NEIGHMASK;
-          // DIM 2: z of positions is the same for all (planar), and r^2 + (+-0)^2
-          // is r^2 bit for bit
-          const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], DIM == 3 ? ztmp - x[j][2] : 0. };
-          const double rsq = DIM == 3 ? delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2]
-                                      : delta[0]*delta[0] + delta[1]*delta[1];
+          const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
+          const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
           const double radj = radius[j];
           const double radsum = radi + radj;
           b.touching = rsq < radsum*radsum;
