@@ -244,13 +244,15 @@ namespace ContactModels {
       radii_can_change = false;
       for (int f = 0; f < modify->nfix; f++)
         if (modify->fix[f]->rad_mass_vary_flag) radii_can_change = true;
-      // enforce2d on all atoms keeps z of x and v, and x and y of omega, at zero
+      // enforce2d on all atoms keeps z of v, and x and y of omega, at zero, and
+      // so each particle's z where it is (require_one_plane: all at one z)
       const Fix *flat = modify->find_fix_style("enforce2d", 0);
       planar = domain->dimension == 2 && flat && flat->igroup == 0;
 
       // With no bond in the system and none to form, nothing acts at a gap:
       // register nothing, and the neighbour lists stay stock's.
       if (!forming && !bonds_exist()) return;
+      if (planar) require_one_plane();
 
       // Persistence at a gap: surfacesClose sees pairs within cdf*(ri+rj); the
       // factor 2 leaves room for particles shrinking during a run. Bonds are
@@ -664,6 +666,25 @@ namespace ContactModels {
 
     // Intact bonds anywhere: each formation and each break is counted once, on
     // one atom, in bondEvents, which migrates with atoms and is in restarts.
+    // The planar kernels leave z out of a bond's kinematics, so every particle
+    // must lie in one plane: enforce2d keeps each one's z, but LIGGGHTS 3.8's
+    // read_data takes any z in 2D.
+    void require_one_plane() const
+    {
+      double local[2] = { -1e300, -1e300 }, range[2];  // -(smallest z), largest z
+      for (int i = 0; i < atom->nlocal; i++) {
+        local[0] = std::max(local[0], -atom->x[i][2]);
+        local[1] = std::max(local[1], atom->x[i][2]);
+      }
+      MPI_Allreduce(local, range, 2, MPI_DOUBLE, MPI_MAX, world);
+      if (range[1] == -1e300 || -range[0] == range[1]) return;
+      char msg[320];
+      snprintf(msg, sizeof(msg), "cohesion bond/linear: in 2D (dimension 2, fix enforce2d) every "
+               "particle must have the same z, but z runs from %g to %g; give every particle "
+               "z = 0 in the data file", -range[0], range[1]);
+      error->all(FLERR, msg);
+    }
+
     bool bonds_exist() const
     {
       double formed_minus_broken = 0., total = 0.;

@@ -452,6 +452,28 @@ def test_bad_input_is_a_clear_error(run_liggghts, name, edit, words):
         assert w in msg, msg
 
 
+def planar_pair_script(z1, z2):
+    """The bonded pair in 2D with fix enforce2d, its disks at z1 and z2."""
+    script = sc.pair_script(D, 10, dimension=2).replace(
+        "form_bonds\n", "fix e2d all enforce2d\nform_bonds\n", 1)
+    script = script.replace("create_atoms 1 single 0 0 0 units box",
+                            f"create_atoms 1 single 0 0 {z1!r} units box", 1)
+    return script.replace(f"create_atoms 1 single {D!r} 0 0 units box",
+                          f"create_atoms 1 single {D!r} 0 {z2!r} units box", 1)
+
+
+def test_planar_bonds_need_one_plane(run_liggghts):
+    """The planar kernels leave z out of a bond's kinematics: disks at two z are refused,
+    naming the z range; disks sharing a z off 0 run, with the in-plane bond formed."""
+    run = run_liggghts(planar_pair_script(0.0, 2e-4), check=False)
+    assert run.returncode != 0
+    msg = run.error_message()
+    for w in ["same z", "from 0 to 0.0002", "z = 0"]:
+        assert w in msg, msg
+    run = run_liggghts(planar_pair_script(2e-4, 2e-4))
+    assert run.last_thermo()["bs[1]"][-1] == 1
+
+
 # ------------------------------------------------ breaks per fix swell/shrink phase
 
 def swelling_lattice(fix_line, steps):
