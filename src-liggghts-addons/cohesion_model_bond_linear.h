@@ -664,8 +664,6 @@ namespace ContactModels {
                                                        "cohesion bond/linear");
     }
 
-    // Intact bonds anywhere: each formation and each break is counted once, on
-    // one atom, in bondEvents, which migrates with atoms and is in restarts.
     // The planar kernels leave z out of a bond's kinematics, so every particle
     // must lie in one plane: enforce2d keeps each one's z, but LIGGGHTS 3.8's
     // read_data takes any z in 2D.
@@ -685,6 +683,8 @@ namespace ContactModels {
       error->all(FLERR, msg);
     }
 
+    // Intact bonds anywhere: each formation and each break is counted once, on
+    // one atom, in bondEvents, which migrates with atoms and is in restarts.
     bool bonds_exist() const
     {
       double formed_minus_broken = 0., total = 0.;
