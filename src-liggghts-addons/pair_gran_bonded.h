@@ -463,14 +463,8 @@ private:
           double * const line = &all_contact_hist[dnum*jj];
           const bool intact = line[bond_state_offset] == SlakingBond::BOND_INTACT;
           if (!intact && !b.touching && no_bond_forms) {
-            // unbonded or broken, apart: no force, so its place among i's sums
-            // does not matter; the models' surfacesClose as below, here,
-            // unless it would write what the pair already holds
-            int * const flags = contact_flags ? &contact_flags[jj] : NULL;
-            if (closed(flags, line)) continue;
-            sidata.contact_flags = flags;
-            sidata.contact_history = line;
-            cmodel.surfacesClose(sidata, i_forces, j_forces);
+            // no force, so its place among i's sums does not matter: closed here
+            close_apart(contact_flags ? &contact_flags[jj] : NULL, line);
             continue;
           }
           nwithin++;
@@ -538,11 +532,7 @@ private:
                               j_added_below, nlocal, newton_pair, pg, tally))
             continue;
         } else if (lean && !touching && !intact && no_bond_forms) {
-          // unbonded or broken, apart: the models' surfacesClose, which read of
-          // the pair only its flags and history line (and no force results)
-          sidata.contact_flags = contact_flags ? &contact_flags[jj] : NULL;
-          sidata.contact_history = line;
-          cmodel.surfacesClose(sidata, i_forces, j_forces);
+          close_apart(contact_flags ? &contact_flags[jj] : NULL, line);
           continue;
         }
         if (touching) {
@@ -631,6 +621,17 @@ private:
 
     cmodel.endPass(sidata, i_forces, j_forces);
     if (local_pass) pg->cpl_pair_finalize();
+  }
+
+  // An unbonded or broken pair apart: the models' surfacesClose, which read of
+  // the pair only its flags and history line (and no force results), unless
+  // it would write what the pair already holds.
+  void close_apart(int *flags, double *line)
+  {
+    if (closed(flags, line)) return;
+    sidata.contact_flags = flags;
+    sidata.contact_history = line;
+    cmodel.surfacesClose(sidata, i_forces, j_forces);
   }
 
   // An unbonded or broken pair apart that its models' surfacesClose already
