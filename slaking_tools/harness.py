@@ -42,6 +42,13 @@ class Run:
         return ""
 
 
+def thermo_of_run(workdir: Path, screen: str) -> list:
+    """The thermo blocks of rank 0's log.liggghts, or of the screen output if there is no
+    log: mpirun forwards the screen output and has been seen to lose its last lines."""
+    log = Path(workdir) / "log.liggghts"
+    return parse_thermo(log.read_text(errors="replace") if log.exists() else screen)
+
+
 def ensure_bench_tool(command: str) -> None:
     """Installs the benchmarks' Debian packages (scripts/install-deps.sh bench) when
     `command` (yade, perf) is not on PATH; stops with a message if it still is not."""
@@ -68,10 +75,13 @@ def run(script: str, workdir: Path, nprocs: int = 1, binary: Path = OUR_BINARY,
     cmd = mpirun_prefix(nprocs) + [str(binary), "-echo", "screen", "-in", "in.test"]
     for name, value in (variables or {}).items():
         cmd += ["-var", str(name), str(value)]
+    (workdir / "log.liggghts").unlink(missing_ok=True)
+    # stderr apart: mpirun may write it into the middle of a line of the ranks' stdout
     proc = subprocess.run(cmd, cwd=workdir, env=mpi_environment(), stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True, errors="replace", timeout=timeout,
+                          stderr=subprocess.PIPE, text=True, errors="replace", timeout=timeout,
                           stdin=subprocess.DEVNULL)
-    result = Run(proc.returncode, proc.stdout, workdir, parse_thermo(proc.stdout))
+    result = Run(proc.returncode, proc.stdout + proc.stderr, workdir,
+                 thermo_of_run(workdir, proc.stdout))
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} exited {proc.returncode} in {workdir}:\n"
                              + proc.stdout[-4000:])

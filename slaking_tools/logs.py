@@ -58,8 +58,12 @@ def parse_thermo(text: str) -> list:
             header = words
             rows = []
             i += 1
+            # a block ends at its Loop time line, or at the next header if that line is lost
             while i < len(lines) and not lines[i].startswith("Loop time of "):
                 parts = lines[i].split()
+                if parts and parts[0] == "Step":
+                    i -= 1
+                    break
                 if len(parts) == len(header):
                     try:
                         rows.append([float(p) for p in parts])

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from slaking_tools import logs, mpi, scene
+from slaking_tools import harness, logs, mpi, scene
 from slaking_tools.paths import REPO
 
 OUTPUT = """\
@@ -43,6 +43,24 @@ def test_thermo_blocks():
     assert len(blocks) == 2
     np.testing.assert_array_equal(blocks[1]["Step"], [100, 300])
     np.testing.assert_array_equal(blocks[1]["c_bs[1]"], [17329, 17000])
+
+
+def test_a_block_whose_loop_time_line_is_lost_ends_at_the_next_header():
+    """A line broken by foreign text must not hide the blocks after it."""
+    broken = OUTPUT.replace("Loop time of 1.25", "[host:123] warning\nLoop tim", 1)
+    blocks = logs.parse_thermo(broken)
+    assert len(blocks) == 2
+    np.testing.assert_array_equal(blocks[0]["Step"], [0, 100])
+    np.testing.assert_array_equal(blocks[1]["c_bs[1]"], [17329, 17000])
+
+
+def test_thermo_of_a_run_is_read_from_its_log_not_from_what_mpirun_forwarded(tmp_path):
+    """The screen output lost its last block (as mpirun's forwarding once did); the log has it."""
+    (tmp_path / "log.liggghts").write_text(OUTPUT)
+    screen = OUTPUT[:OUTPUT.index("Loop time of 1.25")]
+    assert len(harness.thermo_of_run(tmp_path, screen)) == 2
+    (tmp_path / "log.liggghts").unlink()
+    assert len(harness.thermo_of_run(tmp_path, screen)) == 1
 
 
 def test_mpi_environment_keeps_what_the_caller_set():
