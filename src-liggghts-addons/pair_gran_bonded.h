@@ -40,6 +40,7 @@
 #define PAIR_GRAN_BONDED_H_
 
 #include <climits>
+#include <stdint.h>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -625,10 +626,15 @@ private:
 
   // An unbonded or broken pair apart: the models' surfacesClose, which read of
   // the pair only its flags and history line (and no force results), unless
-  // it would write what the pair already holds.
-  void close_apart(int *flags, double *line)
+  // it would write what the pair already holds. The test inline (most pairs
+  // apart are closed already), the models' close a call.
+  inline __attribute__((always_inline)) void close_apart(int *flags, double *line)
   {
-    if (closed(flags, line)) return;
+    if (!closed(flags, line)) surfaces_close(flags, line);
+  }
+
+  __attribute__((noinline)) void surfaces_close(int *flags, double *line)
+  {
     sidata.contact_flags = flags;
     sidata.contact_history = line;
     cmodel.surfacesClose(sidata, i_forces, j_forces);
@@ -639,18 +645,25 @@ private:
   // rolling moment +0. surfacesClose would write just that again (the
   // normal model sets its flag, cohesion, tangential and rolling clear
   // theirs, the tangential model zeroes a non-zero spring, the rolling model
-  // writes +0 to the moment).
-  bool closed(const int *flags, const double *line) const
+  // writes +0 to the moment). On the values' bits: +0 is the one double whose
+  // bits are all 0, and +-0 the ones whose bits past the sign are.
+  inline __attribute__((always_inline)) bool closed(const int *flags, const double *line) const
   {
     if (!flags || *flags != CONTACT_NORMAL_MODEL || shear_offset < 0) return false;
+    const uint64_t magnitude = ~(uint64_t(1) << 63);
     const double * const shear = &line[shear_offset];
-    if (shear[0] != 0. || shear[1] != 0. || shear[2] != 0.) return false;
+    if (((bits(shear[0]) | bits(shear[1]) | bits(shear[2])) & magnitude) != 0) return false;
     if (!ROLLS) return true;
     const double * const moment = &line[rolling_moment_offset];
-    return positive_zero(moment[0]) && positive_zero(moment[1]) && positive_zero(moment[2]);
+    return (bits(moment[0]) | bits(moment[1]) | bits(moment[2])) == 0;
   }
 
-  static bool positive_zero(double v) { return v == 0. && !std::signbit(v); }
+  static uint64_t bits(double v)
+  {
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+  }
 
   // An intact bond in contact, c's pair and normal given: the surface model's
   // kinematics (SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect), the normal
