@@ -44,7 +44,8 @@ class Run:
 
 def thermo_of_run(workdir: Path, screen: str) -> list:
     """The thermo blocks of rank 0's log.liggghts, or of the screen output if there is no
-    log: mpirun forwards the screen output and has been seen to lose its last lines."""
+    log. Rank 0 writes the log itself; the screen output comes through mpirun, and a CI run's
+    screen output of 2 ranks once parsed without its last thermo block."""
     log = Path(workdir) / "log.liggghts"
     return parse_thermo(log.read_text(errors="replace") if log.exists() else screen)
 
@@ -84,5 +85,5 @@ def run(script: str, workdir: Path, nprocs: int = 1, binary: Path = OUR_BINARY,
                  thermo_of_run(workdir, proc.stdout))
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} exited {proc.returncode} in {workdir}:\n"
-                             + proc.stdout[-4000:])
+                             + result.output[-4000:])
     return result

@@ -40,9 +40,9 @@
 #define PAIR_GRAN_BONDED_H_
 
 #include <climits>
-#include <stdint.h>
 #include <cmath>
 #include <cstring>
+#include <stdint.h>
 #include <string>
 #include <vector>
 #include "contact_models.h"
