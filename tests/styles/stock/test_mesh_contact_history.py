@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from slaking_tools import scene, stl
+from slaking_tools.readers import read_dump_tables
 
 D, RHO, KN, G = 0.002, 2600.0, 2000.0, 9.81  # m, kg/m3, N/m, m/s2
 
@@ -38,12 +39,7 @@ variable        vz atom 0.3*sin(37.7190*id)
 velocity        all set v_vx v_vy v_vz
 neighbor        0.0005 bin
 neigh_modify    delay 0
-fix             m1 all property/global kn peratomtypepair 1 {KN}
-fix             m2 all property/global kt peratomtypepair 1 1500.0
-fix             m3 all property/global gamman peratomtypepair 1 5000.0
-fix             m4 all property/global gammat peratomtypepair 1 5000.0
-fix             m5 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style      gran model hooke/stiffness tangential history
+{scene.contact_properties(KN, 1500.0, 5000.0, 5000.0, 0.5)}pair_style      gran model hooke/stiffness tangential history
 pair_coeff      * *
 fix             floor all mesh/surface file floor.stl type 1
 fix             walls all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes floor
@@ -63,19 +59,6 @@ run             {steps}
 """
 
 
-def read_dump(path):
-    """{step: rows sorted by id} of a text dump."""
-    frames, lines, i = {}, path.read_text().splitlines(), 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step, n = int(lines[i + 1]), int(lines[i + 3])
-            frames[step] = np.array([[float(v) for v in line.split()] for line in lines[i + 9:i + 9 + n]])
-            i += 9 + n
-        else:
-            i += 1
-    return frames
-
-
 @pytest.fixture
 def fall_runner(run_liggghts, tmp_path):
     """fall_runner(binary=None, subdir='run') -> (harness.Run, frames) of the fall."""
@@ -84,7 +67,7 @@ def fall_runner(run_liggghts, tmp_path):
         floor_stl(tmp_path / subdir / "floor.stl")
         kw = {"binary": binary} if binary else {}
         result = run_liggghts(fall_script(), subdir=subdir, **kw)
-        return result, read_dump(result.workdir / "dump.fall")
+        return result, read_dump_tables(result.workdir / "dump.fall")
     return _run
 
 
