@@ -25,8 +25,7 @@ class Run:
 
     @property
     def log(self) -> str:
-        path = self.workdir / "log.liggghts"
-        return path.read_text(errors="replace") if path.exists() else self.output
+        return log_text(self.workdir, self.output)
 
     def last_thermo(self) -> dict:
         """Columns of the last thermo block, as numpy arrays."""
@@ -42,12 +41,17 @@ class Run:
         return ""
 
 
+def log_text(workdir: Path, fallback: str) -> str:
+    """The text of workdir's log.liggghts, or `fallback` if there is none."""
+    path = Path(workdir) / "log.liggghts"
+    return path.read_text(errors="replace") if path.exists() else fallback
+
+
 def thermo_of_run(workdir: Path, screen: str) -> list:
     """The thermo blocks of rank 0's log.liggghts, or of the screen output if there is no
     log. Rank 0 writes the log itself; the screen output comes through mpirun, and a CI run's
     screen output of 2 ranks once parsed without its last thermo block."""
-    log = Path(workdir) / "log.liggghts"
-    return parse_thermo(log.read_text(errors="replace") if log.exists() else screen)
+    return parse_thermo(log_text(workdir, screen))
 
 
 def ensure_bench_tool(command: str) -> None:
