@@ -34,10 +34,13 @@ class Run:
         return self.thermo[-1]
 
     def error_message(self) -> str:
-        """The text of the first ERROR line LIGGGHTS printed, or ''."""
-        for line in self.output.splitlines():
-            if "ERROR" in line:
-                return line
+        """The text of the first ERROR line LIGGGHTS printed, or ''. Rank 0's log holds its
+        ERROR lines too (patch 0008 writes Error::one's there): a line that mpirun's
+        forwarding of the screen lost is still found."""
+        for text in (self.output, self.log):
+            for line in text.splitlines():
+                if "ERROR" in line:
+                    return line
         return ""
 
 

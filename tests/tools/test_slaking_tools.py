@@ -63,6 +63,19 @@ def test_thermo_of_a_run_is_read_from_its_log_not_from_what_mpirun_forwarded(tmp
     assert len(harness.thermo_of_run(tmp_path, screen)) == 1
 
 
+def test_an_error_line_that_the_screen_lost_is_read_from_the_log(tmp_path):
+    """A 2-rank run's screen output without its ERROR line (mpirun forwards it): rank 0's log
+    has the line; without a log there is no message to find."""
+    error = "ERROR: Fix swell/shrink: keyword 'ramp' = -1, but it must be >= 0 (fix.cpp:12)"
+    screen = OUTPUT[:OUTPUT.index("Loop time of 1.25")]
+    run = harness.Run(1, screen, tmp_path)
+    assert run.error_message() == ""
+    (tmp_path / "log.liggghts").write_text(screen + error + "\n")
+    assert run.error_message() == error
+    assert harness.Run(1, screen + "ERROR: on the screen\n", tmp_path).error_message() == (
+        "ERROR: on the screen")
+
+
 def test_mpi_environment_keeps_what_the_caller_set():
     env = mpi.mpi_environment({"OMPI_MCA_rmaps_base_oversubscribe": "0", "PATH": "/bin"})
     assert env["OMPI_MCA_rmaps_base_oversubscribe"] == "0"
