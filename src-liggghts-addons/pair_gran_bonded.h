@@ -225,10 +225,14 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
     bool touching;
   };
   std::vector<StagedBond> staged_bonds;  // in neighbour order, for one atom at a time
+  int staged_room;                       // staged_bonds.size(), kept apart: one load per atom
 
   StagedBond * staged_bonds_for(int jnum)
   {
-    if ((int)staged_bonds.size() < jnum) staged_bonds.resize(jnum);
+    if (staged_room < jnum) {
+      staged_bonds.resize(jnum);
+      staged_room = jnum;
+    }
     return staged_bonds.data();
   }
   int ntypes_1;
@@ -244,9 +248,8 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
 
 public:
   BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise) :
-    Pointers(lmp), cmodel(lmp, parent), ntypes_1(0), bond_state_offset(-1), shear_offset(-1),
-    rolling_moment_offset(-1), lean_tables(false),
-    bitwise(bitwise) {}
+    Pointers(lmp), cmodel(lmp, parent), staged_room(0), ntypes_1(0), bond_state_offset(-1),
+    shear_offset(-1), rolling_moment_offset(-1), lean_tables(false), bitwise(bitwise) {}
 
   int64_t hashcode() { return Style::HASHCODE; }
 
@@ -303,7 +306,7 @@ public:
     const bool step = pg->computeflag() && pg->shearupdate() && !pg->evflag;
     const bool kernels = !bitwise && lean_tables && bond_state_offset >= 0;
     if (kernels && update->setupflag) scan_bond_reach(pg);
-    const bool proven = step && kernels && reach_checks_proven();
+    const bool proven = step && kernels && common_case(pg, addflag) && reach_checks_proven();
     if (cmodel.cohesionModel.is_planar()) {
       if (proven) pass<2, true, true>(pg, addflag);
       else if (step) pass<2, true, false>(pg, addflag);
@@ -316,6 +319,17 @@ public:
   }
 
 private:
+  // What a pass of the common case may take as given: per-atom masses, no
+  // rigid bodies, no frozen group, contact flags and histories, stock's
+  // plain normal model, no compute pair/gran/local pass. pass<DIM, true, true>
+  // tests none of these per atom or pair.
+  bool common_case(PairGran * pg, int addflag) const
+  {
+    return atom->rmass && !pg->fr_pair() && !pg->freeze_group_bit() && pg->listgranhistory &&
+           pg->listgranhistory->firstneigh && pg->listgranhistory->firstdouble &&
+           !(pg->cpl() && addflag) && cmodel.normalModel.plain();
+  }
+
   // At each run's set-up pass, which sees every bond the run can step: the
   // largest reach of the intact bonds, for the reach bound (bond_reach_kernel.h)
   void scan_bond_reach(PairGran * pg)
@@ -358,8 +372,9 @@ private:
   // One pass over the neighbour list. DIM 2: a planar run (cohesion
   // bond/linear's is_planar()), whose intact bonds take the planar lean paths.
   // STEP: a time step's pass (compute_force), its tests of the pass known.
-  // PROVEN: a step's pass whose intact bonds are proven to pass their reach
-  // checks (reach_checks_proven): the kernel path leaves them out.
+  // PROVEN: a step's pass of the common case (common_case) whose intact bonds
+  // are proven to pass their reach checks (reach_checks_proven): the kernel
+  // path leaves them out, and nothing of the common case is tested again.
   template<int DIM, bool STEP, bool PROVEN>
   void pass(PairGran * pg, int addflag)
   {
@@ -405,13 +420,13 @@ private:
     const bool update_history = STEP || (sidata.computeflag && sidata.shearupdate);
     // intact bonds take the lean paths (intact_contact, intact_gap_step) unless
     // the pass needs what only the models' path provides
-    const bool lean = first_contact_hist && bond_state_offset >= 0 && !local_pass &&
-                      cmodel.normalModel.plain() && lean_tables;
+    const bool lean = PROVEN || (first_contact_hist && bond_state_offset >= 0 && !local_pass &&
+                                 cmodel.normalModel.plain() && lean_tables);
     // a pair apart that is not bonded then only has its flags and history reset
     const bool no_bond_forms = !(cmodel.cohesionModel.forms_bonds() && computeflag);
     // intact bonds take the bond kernels' path (intact_bond_step), in contact
     // and at a gap, unless stock's arithmetic is asked for
-    const bool kernel_bonds = lean && !bitwise && plain_masses;
+    const bool kernel_bonds = PROVEN || (lean && !bitwise && plain_masses);
 
     cmodel.beginPass(sidata, i_forces, j_forces);
     cmodel.cohesionModel.begin_intact_pass(update_history);
@@ -425,16 +440,16 @@ private:
       const int itype = type[i];
       // what depends on i alone, read once for its neighbours (the int and
       // double stores of a pair may alias these arrays for the compiler)
-      double mi = rmass ? rmass[i] : mass[itype];
-      if (mass_rigid && mass_rigid[i] > 0.0) mi = mass_rigid[i];
-      const bool i_frozen = mask[i] & freeze_group_bit;
+      double mi = PROVEN || rmass ? rmass[i] : mass[itype];
+      if (!PROVEN && mass_rigid && mass_rigid[i] > 0.0) mi = mass_rigid[i];
+      const bool i_frozen = !PROVEN && (mask[i] & freeze_group_bit);
       const int itype_row = itype*ntypes_1;
       double * const vi = v[i];
       double * const wi = omega[i];
       double * const fi_sum = f[i];
       double * const ti_sum = torque[i];
-      int * const contact_flags = first_contact_flag ? first_contact_flag[i] : NULL;
-      double * const all_contact_hist = first_contact_hist ? first_contact_hist[i] : NULL;
+      int * const contact_flags = PROVEN || first_contact_flag ? first_contact_flag[i] : NULL;
+      double * const all_contact_hist = PROVEN || first_contact_hist ? first_contact_hist[i] : NULL;
       const int * const jlist = firstneigh[i];
       const int jnum = numneigh[i];
       sidata.i = i;
@@ -451,24 +466,24 @@ private:
       int nwithin = 0;
       if (kernel_bonds)
         for (int jj = 0; jj < jnum; jj++) {
-          StagedBond & b = staged[nwithin];
           const int j = jlist[jj] & NEIGHMASK;
           const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
           const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
           const double radj = radius[j];
           const double radsum = radi + radj;
-          b.touching = rsq < radsum*radsum;
+          const bool touching = rsq < radsum*radsum;
           // both tests, one branch: pairs touching and at a gap mix in no order
           // that a predictor learns (bench/README.md)
-          if (!(b.touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
+          if (!(touching | (rsq < contact_distance_sq*radsum*radsum))) continue;
           double * const line = &all_contact_hist[dnum*jj];
           const bool intact = line[bond_state_offset] == SlakingBond::BOND_INTACT;
-          if (!intact && !b.touching && no_bond_forms) {
+          if (!intact && !touching && no_bond_forms) {
             // no force, so its place among i's sums does not matter: closed here
-            close_apart(contact_flags ? &contact_flags[jj] : NULL, line);
+            close_apart(PROVEN || contact_flags ? &contact_flags[jj] : NULL, line);
             continue;
           }
-          nwithin++;
+          StagedBond & b = staged[nwithin++];
+          b.touching = touching;
           b.jj = jj;
           b.j = StagedBond::OTHER;
           if (!intact) continue;
@@ -488,12 +503,12 @@ private:
           const double radj = radius[j];
           IntactPair c;
           set_pair(c, i, j, itype_row + type[j], radi, radj, radi + radj, &all_contact_hist[dnum*jj],
-                   contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
+                   PROVEN || contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
                    wi, omega[j]);
           SlakingBond::PairForces bond;
           if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, b.contact, bond)) {
             // the flags the models set on an intact bond
-            if (c.flags)
+            if (PROVEN || c.flags)
               *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
                           (b.touching ? CONTACT_TANGENTIAL_MODEL : 0) |
                           (ROLLS ? CONTACT_ROLLING_MODEL : 0);
