@@ -440,7 +440,7 @@ private:
       const int itype = type[i];
       // what depends on i alone, read once for its neighbours (the int and
       // double stores of a pair may alias these arrays for the compiler)
-      double mi = PROVEN || rmass ? rmass[i] : mass[itype];
+      double mi = (PROVEN || rmass) ? rmass[i] : mass[itype];
       if (!PROVEN && mass_rigid && mass_rigid[i] > 0.0) mi = mass_rigid[i];
       const bool i_frozen = !PROVEN && (mask[i] & freeze_group_bit);
       const int itype_row = itype*ntypes_1;
@@ -448,8 +448,8 @@ private:
       double * const wi = omega[i];
       double * const fi_sum = f[i];
       double * const ti_sum = torque[i];
-      int * const contact_flags = PROVEN || first_contact_flag ? first_contact_flag[i] : NULL;
-      double * const all_contact_hist = PROVEN || first_contact_hist ? first_contact_hist[i] : NULL;
+      int * const contact_flags = (PROVEN || first_contact_flag) ? first_contact_flag[i] : NULL;
+      double * const all_contact_hist = (PROVEN || first_contact_hist) ? first_contact_hist[i] : NULL;
       const int * const jlist = firstneigh[i];
       const int jnum = numneigh[i];
       sidata.i = i;
@@ -479,7 +479,7 @@ private:
           const bool intact = line[bond_state_offset] == SlakingBond::BOND_INTACT;
           if (!intact && !touching && no_bond_forms) {
             // no force, so its place among i's sums does not matter: closed here
-            close_apart(PROVEN || contact_flags ? &contact_flags[jj] : NULL, line);
+            close_apart((PROVEN || contact_flags) ? &contact_flags[jj] : NULL, line);
             continue;
           }
           StagedBond & b = staged[nwithin++];
@@ -503,7 +503,7 @@ private:
           const double radj = radius[j];
           IntactPair c;
           set_pair(c, i, j, itype_row + type[j], radi, radj, radi + radj, &all_contact_hist[dnum*jj],
-                   PROVEN || contact_flags ? &contact_flags[jj] : NULL, computeflag, update_history,
+                   (PROVEN || contact_flags) ? &contact_flags[jj] : NULL, computeflag, update_history,
                    wi, omega[j]);
           SlakingBond::PairForces bond;
           if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, b.contact, bond)) {
