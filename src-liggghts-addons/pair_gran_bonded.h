@@ -319,15 +319,21 @@ public:
   }
 
 private:
-  // What a pass of the common case may take as given: per-atom masses, no
-  // rigid bodies, no frozen group, contact flags and histories, stock's
-  // plain normal model, no compute pair/gran/local pass. pass<DIM, true, true>
-  // tests none of these per atom or pair.
+  // Each pair's m* from the per-atom masses alone: no rigid body's, no frozen group
+  bool masses_are_plain(PairGran * pg) const
+  {
+    return atom->rmass && !(pg->fr_pair() && pg->mr_pair()) && !pg->freeze_group_bit();
+  }
+
+  // What a pass of the common case may take as given: plain masses, contact
+  // flags and histories, stock's plain normal model, no compute
+  // pair/gran/local pass. pass<DIM, true, true> tests none of these per atom
+  // or pair.
   bool common_case(PairGran * pg, int addflag) const
   {
-    return atom->rmass && !pg->fr_pair() && !pg->freeze_group_bit() && pg->listgranhistory &&
-           pg->listgranhistory->firstneigh && pg->listgranhistory->firstdouble &&
-           !(pg->cpl() && addflag) && cmodel.normalModel.plain();
+    return masses_are_plain(pg) && pg->listgranhistory && pg->listgranhistory->firstneigh &&
+           pg->listgranhistory->firstdouble && !(pg->cpl() && addflag) &&
+           cmodel.normalModel.plain();
   }
 
   // At each run's set-up pass, which sees every bond the run can step: the
@@ -406,7 +412,7 @@ private:
     // j's force is added here when it is local or newton_pair is on
     const int j_added_below = newton_pair ? INT_MAX : nlocal;
     // the common case, one test per pair: per-atom masses, no rigid bodies, no frozen group
-    const bool plain_masses = rmass && !mass_rigid && !freeze_group_bit;
+    const bool plain_masses = PROVEN || masses_are_plain(pg);
 
     // the pass starts from stock's state of these structs
     memset(&sidata, 0, sizeof(SurfacesIntersectData));
