@@ -235,6 +235,20 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
     }
     return staged_bonds.data();
   }
+  // The bond index (step_indexed): the neighbour list's entries as its last
+  // build left them, in list order (by i's place, then the entry), the intact
+  // bonds apart from the others. Rebuilt at the first indexed pass after each
+  // build; the bonds' state stays in the contact history lines.
+  struct IndexedPair {
+    int ii, jj;  // i's place in the list, the entry's
+    int i, j;
+  };
+  std::vector<IndexedPair> indexed_bonds, other_pairs;
+  std::vector<int> walked_atoms;  // this step's atoms that the walk visits whole, by ii
+  bool index_current;
+  bigint index_build;  // neighbor->ncalls at the index's build
+  enum { BOND_BLOCK = 16 };  // the bonds staged together (step_indexed)
+
   int ntypes_1;
   int bond_state_offset;
   int shear_offset, rolling_moment_offset;  // -1: no such slots
@@ -243,13 +257,18 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   bool lean_tables;
   // pair_loop bitwise: intact bonds in stock's arithmetic, not the bond kernels'
   const bool bitwise;
+  // pair_loop bonded: the kernel passes that pay for it step the bonds through
+  // the bond index (step_indexed); pair_loop walk: never
+  const bool indexed;
+  bool index_reported;  // report_index has spoken
 
   static const bool ROLLS = ROLLING != ROLLING_OFF;
 
 public:
-  BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise) :
-    Pointers(lmp), cmodel(lmp, parent), staged_room(0), ntypes_1(0), bond_state_offset(-1),
-    shear_offset(-1), rolling_moment_offset(-1), lean_tables(false), bitwise(bitwise) {}
+  BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise, bool indexed) :
+    Pointers(lmp), cmodel(lmp, parent), staged_room(0), index_current(false), index_build(-1),
+    ntypes_1(0), bond_state_offset(-1), shear_offset(-1), rolling_moment_offset(-1),
+    lean_tables(false), bitwise(bitwise), indexed(indexed), index_reported(false) {}
 
   int64_t hashcode() { return Style::HASHCODE; }
 
@@ -305,7 +324,12 @@ public:
     // a time step's pass: forces and history updated, no energy or virial tally
     const bool step = pg->computeflag() && pg->shearupdate() && !pg->evflag;
     const bool kernels = !bitwise && lean_tables && bond_state_offset >= 0;
-    if (kernels && update->setupflag) scan_bond_reach(pg);
+    if (kernels && update->setupflag) {
+      scan_bond_reach(pg);
+      report_index(pg, addflag);
+    }
+    // the lists were built on this step: the index is of the last build
+    if (neighbor->ago == 0) index_current = false;
     const bool proven = step && kernels && common_case(pg, addflag) && reach_checks_proven();
     if (cmodel.cohesionModel.is_planar()) {
       if (proven) pass<2, true, true>(pg, addflag);
@@ -319,6 +343,20 @@ public:
   }
 
 private:
+  // Once, at the first run's set-up that will use it: that the steps of the
+  // common case step the bonds through the bond index
+  void report_index(PairGran * pg, int addflag)
+  {
+    const bool will_index = indexed && common_case(pg, addflag) &&
+        (cmodel.cohesionModel.is_planar() ? index_pays<2>() : index_pays<3>());
+    if (index_reported || !will_index || comm->me != 0) return;
+    index_reported = true;
+    const char * const msg = "pair_loop bonded: a planar run: intact bonds are stepped through the "
+                             "bond index\n";
+    if (screen) fputs(msg, screen);
+    if (logfile) fputs(msg, logfile);
+  }
+
   // Each pair's m* from the per-atom masses alone: no rigid body's, no frozen group
   bool masses_are_plain(PairGran * pg) const
   {
@@ -437,7 +475,10 @@ private:
     cmodel.beginPass(sidata, i_forces, j_forces);
     cmodel.cohesionModel.begin_intact_pass(update_history);
 
-    for (int ii = 0; ii < inum; ii++) {
+    // One atom's pairs, from its neighbour entry jj_from on (ii: its place in
+    // the list; jj_from > 0 on the kernel path only, where the bond index
+    // hands an atom over to this walk in the middle of its neighbours).
+    auto visit_atom = [&](const int ii, const int jj_from) {
       const int i = ilist[ii];
       const double xtmp = x[i][0];
       const double ytmp = x[i][1];
@@ -471,7 +512,7 @@ private:
       StagedBond * const staged = kernel_bonds ? staged_bonds_for(jnum) : NULL;
       int nwithin = 0;
       if (kernel_bonds)
-        for (int jj = 0; jj < jnum; jj++) {
+        for (int jj = jj_from; jj < jnum; jj++) {
           const int j = jlist[jj] & NEIGHMASK;
           const double delta[3] = { xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2] };
           const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
@@ -494,31 +535,21 @@ private:
           b.j = StagedBond::OTHER;
           if (!intact) continue;
           b.j = j;
-          const double mj = rmass[j];
-          cmodel.cohesionModel.template intact_kinematics<DIM>(
-              itype_row + type[j], delta, rsq, radi, radj, vi, v[j], wi, omega[j],
-              mi*mj/(mi + mj), b.contact);
+          bond_kinematics<DIM>(itype_row + type[j], delta, rsq, radi, radj, vi, v[j], wi, omega[j],
+                               mi, rmass[j], b.contact);
         }
 
       const int nvisit = kernel_bonds ? nwithin : jnum;
-      for (int visit = 0; visit < nvisit; visit++) {
+      for (int visit = kernel_bonds ? 0 : jj_from; visit < nvisit; visit++) {
         const int jj = kernel_bonds ? staged[visit].jj : visit;
         if (kernel_bonds && staged[visit].j >= 0) {
           const StagedBond & b = staged[visit];
           const int j = b.j;
-          const double radj = radius[j];
-          IntactPair c;
-          set_pair(c, i, j, itype_row + type[j], radi, radj, radi + radj, &all_contact_hist[dnum*jj],
-                   (PROVEN || contact_flags) ? &contact_flags[jj] : NULL, computeflag, update_history,
-                   wi, omega[j]);
           SlakingBond::PairForces bond;
-          if (cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, b.contact, bond)) {
-            // the flags the models set on an intact bond
-            if (PROVEN || c.flags)
-              *c.flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
-                          (b.touching ? CONTACT_TANGENTIAL_MODEL : 0) |
-                          (ROLLS ? CONTACT_ROLLING_MODEL : 0);
-            if (computeflag) add_bond<DIM>(fi_sum, ti_sum, f[j], torque[j], j < j_added_below, bond);
+          if (bond_step<DIM, PROVEN>(i, j, itype_row + type[j], radi, radius[j], &all_contact_hist[dnum*jj],
+                                     (PROVEN || contact_flags) ? &contact_flags[jj] : NULL, b.touching,
+                                     computeflag, update_history, wi, omega[j], b.contact, fi_sum,
+                                     ti_sum, f[j], torque[j], j < j_added_below, bond)) {
             if (tally)
               pg->ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, bond.force[0], bond.force[1],
                                bond.force[2], xtmp - x[j][0], ytmp - x[j][1], ztmp - x[j][2]);
@@ -639,10 +670,167 @@ private:
                            i_forces.delta_F[1], i_forces.delta_F[2],
                            sidata.delta[0], sidata.delta[1], sidata.delta[2]);
       }
-    }
+    };
+
+    if (PROVEN && indexed && index_pays<DIM>()) step_indexed<DIM>(pg, no_bond_forms, visit_atom);
+    else
+      for (int ii = 0; ii < inum; ii++) visit_atom(ii, 0);
 
     cmodel.endPass(sidata, i_forces, j_forces);
     if (local_pass) pg->cpl_pair_finalize();
+  }
+
+  // Which kernel passes step the bonds through the index (step_indexed): in
+  // 2D, where a disk has one or two bonds in its half of the list and the
+  // walk's per-atom loops are short, so their branches set the time.
+  template<int DIM>
+  static bool index_pays() { return DIM == 2; }
+
+  // The kernel path's two halves of an intact bond, for the walk and the
+  // bond index alike, so that both do the same operations on the same
+  // values. The first: its intact_kinematics (delta = x_i - x_j).
+  template<int DIM>
+  inline __attribute__((always_inline))
+  void bond_kinematics(int type_pair, const double *delta, double rsq, double radi, double radj,
+                       const double *vi, const double *vj, const double *wi, const double *wj,
+                       double mi, double mj, SlakingBond::PairContact & pc) const
+  {
+    cmodel.cohesionModel.template intact_kinematics<DIM>(type_pair, delta, rsq, radi, radj, vi, vj,
+                                                         wi, wj, mi*mj/(mi + mj), pc);
+  }
+
+  // The second: its step on its history line, the flags the models set on
+  // an intact bond, and its forces added (to j's when add_j) if computeflag.
+  // false: the models' path (a break or a failing check), nothing written.
+  template<int DIM, bool PROVEN>
+  inline __attribute__((always_inline))
+  bool bond_step(int i, int j, int type_pair, double radi, double radj, double *line, int *flags,
+                 bool touching, bool computeflag, bool update_history, const double *wi,
+                 const double *wj, const SlakingBond::PairContact & pc, double *fi, double *ti,
+                 double *fj, double *tj, bool add_j, SlakingBond::PairForces & bond)
+  {
+    IntactPair c;
+    set_pair(c, i, j, type_pair, radi, radj, radi + radj, line, flags, computeflag, update_history,
+             wi, wj);
+    if (!cmodel.cohesionModel.template intact_bond_step<DIM, ROLLS, PROVEN>(c, pc, bond)) return false;
+    if (PROVEN || flags)
+      *flags |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
+                (touching ? CONTACT_TANGENTIAL_MODEL : 0) | (ROLLS ? CONTACT_ROLLING_MODEL : 0);
+    if (computeflag) add_bond<DIM>(fi, ti, fj, tj, add_j, bond);
+    return true;
+  }
+
+  // The index's lists from the neighbour list and its contact histories.
+  void build_index(PairGran * pg)
+  {
+    const NeighList * const list = pg->list;
+    const double * const * const first_hist = pg->listgranhistory->firstdouble;
+    const int dnum = pg->dnum();
+    indexed_bonds.clear();
+    other_pairs.clear();
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const IndexedPair p = { ii, jj, i, list->firstneigh[i][jj] & NEIGHMASK };
+        if (first_hist[i][dnum*jj + bond_state_offset] == SlakingBond::BOND_INTACT)
+          indexed_bonds.push_back(p);
+        else
+          other_pairs.push_back(p);
+      }
+    }
+    index_build = neighbor->ncalls;
+    index_current = true;
+  }
+
+  // A kernel pass of the common case, its reach checks proven, through the
+  // bond index: the same operations as the walk (visit_atom) on every pair,
+  // and every force added in the walk's order, so the same bits. First the
+  // entries that were not intact bonds at the build: those apart that no
+  // model acts on are closed (no force: their place does not matter), and an
+  // atom with any other (a contact, a bond formed since) is walked whole in
+  // its place. Then the indexed bonds, BOND_BLOCK at a time: their
+  // kinematics, then their steps. A bond broken since the build, beyond the
+  // contact distance or failing its step hands its atom over to the walk
+  // from that entry on.
+  template<int DIM, class VisitAtom>
+  void step_indexed(PairGran * pg, bool no_bond_forms, VisitAtom & visit_atom)
+  {
+    if (!index_current || index_build != neighbor->ncalls) build_index(pg);
+    double ** const x = atom->x;
+    double ** const v = atom->v;
+    double ** const f = atom->f;
+    double ** const omega = atom->omega;
+    double ** const torque = atom->torque;
+    const double * const radius = atom->radius;
+    const double * const rmass = atom->rmass;
+    const int * const type = atom->type;
+    const NeighList * const list = pg->list;
+    int ** const first_flags = pg->listgranhistory->firstneigh;
+    double ** const first_hist = pg->listgranhistory->firstdouble;
+    const int dnum = pg->dnum();
+    const double contact_distance_sq = neighbor->contactDistanceFactor*neighbor->contactDistanceFactor;
+    const int j_added_below = force->newton_pair ? INT_MAX : atom->nlocal;
+
+    walked_atoms.clear();
+    int last_walked = -1;
+    const int nothers = other_pairs.size();
+    for (int k = 0; k < nothers; k++) {
+      const IndexedPair & p = other_pairs[k];
+      const int i = p.i, j = p.j;
+      const double delta[3] = { x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2] };
+      const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
+      const double radsum = radius[i] + radius[j];
+      const bool touching = rsq < radsum*radsum;
+      if (!(touching | (rsq < contact_distance_sq*radsum*radsum)) || p.ii == last_walked) continue;
+      double * const line = &first_hist[i][dnum*p.jj];
+      if (line[bond_state_offset] != SlakingBond::BOND_INTACT && !touching && no_bond_forms) {
+        close_apart(&first_flags[i][p.jj], line);
+        continue;
+      }
+      walked_atoms.push_back(p.ii);
+      last_walked = p.ii;
+    }
+
+    const int nbonds = indexed_bonds.size();
+    const int nwalked = walked_atoms.size();
+    int next_walked = 0;
+    int handed_over = -1;  // the ii whose remaining entries the walk has visited
+    SlakingBond::PairContact contact[BOND_BLOCK];
+    bool touching[BOND_BLOCK], within[BOND_BLOCK];
+    for (int first = 0; first < nbonds; first += BOND_BLOCK) {
+      const int n = std::min(int(BOND_BLOCK), nbonds - first);
+      const IndexedPair * const block = &indexed_bonds[first];
+      for (int q = 0; q < n; q++) {
+        const int i = block[q].i, j = block[q].j;
+        const double delta[3] = { x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2] };
+        const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
+        const double radi = radius[i], radj = radius[j];
+        const double radsum = radi + radj;
+        touching[q] = rsq < radsum*radsum;
+        within[q] = touching[q] | (rsq < contact_distance_sq*radsum*radsum);
+        bond_kinematics<DIM>(type[i]*ntypes_1 + type[j], delta, rsq, radi, radj, v[i], v[j],
+                             omega[i], omega[j], rmass[i], rmass[j], contact[q]);
+      }
+      for (int q = 0; q < n; q++) {
+        const IndexedPair & b = block[q];
+        while (next_walked < nwalked && walked_atoms[next_walked] < b.ii)
+          visit_atom(walked_atoms[next_walked++], 0);
+        if ((next_walked < nwalked && walked_atoms[next_walked] == b.ii) || b.ii == handed_over)
+          continue;
+        const int i = b.i, j = b.j;
+        double * const line = &first_hist[i][dnum*b.jj];
+        SlakingBond::PairForces bond;
+        if (!(within[q] && line[bond_state_offset] == SlakingBond::BOND_INTACT &&
+              bond_step<DIM, true>(i, j, type[i]*ntypes_1 + type[j], radius[i], radius[j], line,
+                                   &first_flags[i][b.jj], touching[q], true, true, omega[i],
+                                   omega[j], contact[q], f[i], torque[i], f[j], torque[j],
+                                   j < j_added_below, bond))) {
+          visit_atom(b.ii, b.jj);
+          handed_over = b.ii;
+        }
+      }
+    }
+    while (next_walked < nwalked) visit_atom(walked_atoms[next_walked++], 0);
   }
 
   // An unbonded or broken pair apart: the models' surfacesClose, which read of
@@ -878,9 +1066,9 @@ public:
     Pointers(lmp), parent(parent), path(NULL) {}
   ~PairGranBondedPath() { delete path; }
 
-  enum Loop { LOOP_BONDED, LOOP_BITWISE, LOOP_STOCK };
+  enum Loop { LOOP_BONDED, LOOP_WALK, LOOP_BITWISE, LOOP_STOCK };
 
-  // pair_loop bonded|bitwise|stock, taken out before the models' settings see the arguments
+  // pair_loop bonded|walk|bitwise|stock, taken out before the models' settings see the arguments
   void settings(int nargs, char ** args, IContactHistorySetup * hsetup)
   {
     Loop loop = LOOP_BONDED;
@@ -892,14 +1080,15 @@ public:
       }
       if (a + 1 >= nargs)
         error->all(FLERR, "pair_style gran: keyword 'pair_loop' needs a value: 'bonded' "
-                   "(the default), 'bitwise' or 'stock'");
+                   "(the default), 'walk', 'bitwise' or 'stock'");
       const char * const value = args[++a];
       if (strcmp(value, "stock") == 0) loop = LOOP_STOCK;
       else if (strcmp(value, "bitwise") == 0) loop = LOOP_BITWISE;
+      else if (strcmp(value, "walk") == 0) loop = LOOP_WALK;
       else if (strcmp(value, "bonded") != 0) {
         const std::string msg = std::string("pair_style gran: pair_loop = '") + value +
-            "', but it must be 'bonded' (the default), 'bitwise' (the bonded loop in stock's "
-            "arithmetic) or 'stock' (LIGGGHTS' own loop)";
+            "', but it must be 'bonded' (the default), 'walk' (the bonded loop without its bond "
+            "index), 'bitwise' (the bonded loop in stock's arithmetic) or 'stock' (LIGGGHTS' own loop)";
         error->all(FLERR, msg.c_str());
       }
     }
@@ -928,12 +1117,14 @@ private:
   void create(Loop loop)
   {
     if (loop == LOOP_STOCK) path = new StockLoop(lmp, parent, Style::HASHCODE);
-    else path = new BondedPairLoop<ROLLING>(lmp, parent, loop == LOOP_BITWISE);
+    else path = new BondedPairLoop<ROLLING>(lmp, parent, loop == LOOP_BITWISE, loop == LOOP_BONDED);
     if (comm->me != 0) return;
     const char * const msg =
         loop == LOOP_STOCK ? "pair_style gran: pair_loop stock (LIGGGHTS' own pair loop)\n"
       : loop == LOOP_BITWISE ? "pair_style gran: pair_loop bitwise (the bonded pair loop in "
                                "stock's arithmetic)\n"
+      : loop == LOOP_WALK ? "pair_style gran: pair_loop walk (the bonded pair loop without its "
+                            "bond index)\n"
       : "pair_style gran: pair_loop bonded (the bonded pair loop)\n";
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);

@@ -187,13 +187,14 @@ def test_bad_pair_loop_value_names_keyword_value_and_choices(run_liggghts):
     script = with_loop(lattice(steps=10), "fast")
     run = run_liggghts(script, check=False)
     assert run.returncode != 0
-    assert ("pair_loop = 'fast', but it must be 'bonded' (the default), 'bitwise' (the bonded "
-            "loop in stock's arithmetic) or 'stock' (LIGGGHTS' own loop)" in run.output)
+    assert ("pair_loop = 'fast', but it must be 'bonded' (the default), 'walk' (the bonded loop "
+            "without its bond index), 'bitwise' (the bonded loop in stock's arithmetic) or 'stock' "
+            "(LIGGGHTS' own loop)" in run.output)
     missing = script.replace("pair_loop fast", "pair_loop")
     run = run_liggghts(missing, subdir="missing", check=False)
     assert run.returncode != 0
-    assert ("keyword 'pair_loop' needs a value: 'bonded' (the default), 'bitwise' or 'stock'"
-            in run.output)
+    assert ("keyword 'pair_loop' needs a value: 'bonded' (the default), 'walk', 'bitwise' or "
+            "'stock'" in run.output)
 
 
 def test_default_is_the_bonded_loop_and_stock_is_liggghts_own(run_liggghts):
