@@ -478,7 +478,7 @@ private:
     // One atom's pairs, from its neighbour entry jj_from on (ii: its place in
     // the list; jj_from > 0 on the kernel path only, where the bond index
     // hands an atom over to this walk in the middle of its neighbours).
-    auto visit_atom = [&](const int ii, const int jj_from) {
+    auto visit_atom = [&](const int ii, const int jj_from) __attribute__((always_inline)) {
       const int i = ilist[ii];
       const double xtmp = x[i][0];
       const double ytmp = x[i][1];

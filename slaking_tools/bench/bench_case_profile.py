@@ -1,7 +1,7 @@
 """Case-level costs of the 2D slaking case and the 3D core box, end to end (issue 25, item 3).
 
     /usr/bin/python3 bench/bench_case_profile.py [--cases slaking2d corebox3d] [--ranks 1 2]
-        [--window 20000] [--perf] [--callgrind-steps 0] [--pair-loop bonded|bitwise|stock]
+        [--window 20000] [--perf] [--callgrind-steps 0] [--pair-loop bonded|walk|bitwise|stock]
         [--workdir DIR] [--out case_profile]
 
 Each case runs its own input script (`input-scripts/<case>/in.<case>`, unchanged but for a
@@ -318,7 +318,7 @@ def main(argv=None):
                     help="run folders and the window-start checkpoints (kept and reused)")
     ap.add_argument("--specimens", default=str(Path.home() / ".cache/slaking-dem/bench"))
     ap.add_argument("--binary", default=str(OUR_BINARY))
-    ap.add_argument("--pair-loop", choices=["bonded", "bitwise", "stock"],
+    ap.add_argument("--pair-loop", choices=["bonded", "walk", "bitwise", "stock"],
                     help="the windows on this pair loop (default: the case's, bonded)")
     ap.add_argument("--out", default="case_profile")
     args = ap.parse_args(argv)
