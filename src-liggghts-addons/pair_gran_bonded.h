@@ -756,14 +756,16 @@ private:
   void step_indexed(PairGran * pg, bool no_bond_forms, VisitAtom & visit_atom)
   {
     if (!index_current || index_build != neighbor->ncalls) build_index(pg);
-    double ** const x = atom->x;
-    double ** const v = atom->v;
-    double ** const f = atom->f;
-    double ** const omega = atom->omega;
-    double ** const torque = atom->torque;
-    const double * const radius = atom->radius;
-    const double * const rmass = atom->rmass;
-    const int * const type = atom->type;
+    // the per-atom arrays through their contiguous blocks, and restrict: the
+    // stores of forces and histories cannot change positions or speeds
+    const double * __restrict const x = atom->x[0];
+    const double * __restrict const v = atom->v[0];
+    double * __restrict const f = atom->f[0];
+    const double * __restrict const omega = atom->omega[0];
+    double * __restrict const torque = atom->torque[0];
+    const double * __restrict const radius = atom->radius;
+    const double * __restrict const rmass = atom->rmass;
+    const int * __restrict const type = atom->type;
     const NeighList * const list = pg->list;
     int ** const first_flags = pg->listgranhistory->firstneigh;
     double ** const first_hist = pg->listgranhistory->firstdouble;
@@ -777,7 +779,7 @@ private:
     for (int k = 0; k < nothers; k++) {
       const IndexedPair & p = other_pairs[k];
       const int i = p.i, j = p.j;
-      const double delta[3] = { x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2] };
+      const double delta[3] = { x[3*i] - x[3*j], x[3*i + 1] - x[3*j + 1], x[3*i + 2] - x[3*j + 2] };
       const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
       const double radsum = radius[i] + radius[j];
       const bool touching = rsq < radsum*radsum;
@@ -802,14 +804,14 @@ private:
       const IndexedPair * const block = &indexed_bonds[first];
       for (int q = 0; q < n; q++) {
         const int i = block[q].i, j = block[q].j;
-        const double delta[3] = { x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2] };
+        const double delta[3] = { x[3*i] - x[3*j], x[3*i + 1] - x[3*j + 1], x[3*i + 2] - x[3*j + 2] };
         const double rsq = delta[0]*delta[0] + delta[1]*delta[1] + delta[2]*delta[2];
         const double radi = radius[i], radj = radius[j];
         const double radsum = radi + radj;
         touching[q] = rsq < radsum*radsum;
         within[q] = touching[q] | (rsq < contact_distance_sq*radsum*radsum);
-        bond_kinematics<DIM>(type[i]*ntypes_1 + type[j], delta, rsq, radi, radj, v[i], v[j],
-                             omega[i], omega[j], rmass[i], rmass[j], contact[q]);
+        bond_kinematics<DIM>(type[i]*ntypes_1 + type[j], delta, rsq, radi, radj, &v[3*i], &v[3*j],
+                             &omega[3*i], &omega[3*j], rmass[i], rmass[j], contact[q]);
       }
       for (int q = 0; q < n; q++) {
         const IndexedPair & b = block[q];
@@ -822,9 +824,9 @@ private:
         SlakingBond::PairForces bond;
         if (!(within[q] && line[bond_state_offset] == SlakingBond::BOND_INTACT &&
               bond_step<DIM, true>(i, j, type[i]*ntypes_1 + type[j], radius[i], radius[j], line,
-                                   &first_flags[i][b.jj], touching[q], true, true, omega[i],
-                                   omega[j], contact[q], f[i], torque[i], f[j], torque[j],
-                                   j < j_added_below, bond))) {
+                                   &first_flags[i][b.jj], touching[q], true, true, &omega[3*i],
+                                   &omega[3*j], contact[q], &f[3*i], &torque[3*i], &f[3*j],
+                                   &torque[3*j], j < j_added_below, bond))) {
           visit_atom(b.ii, b.jj);
           handed_over = b.ii;
         }
