@@ -50,6 +50,20 @@ def header(dimension=3, box=0.01, boundary="f f f"):
             + scene.box((-box, -box, zlo), (box, box, zhi)))
 
 
+def disks_on_floor(props):
+    """The lines after create_atoms of a planar bonded scene on a floor: disks of D and RHO,
+    a 0.2 mm skin, the bonded law with props (bonds across gaps up to 1 um), dt 1e-7 s, the
+    law's wall variant at y = 0, gravity along -y, fix nve/sphere."""
+    return f"""set atom * diameter {D} density {RHO}
+neighbor 2e-4 bin
+neigh_modify delay 0
+{props}{pair_style(settings="bond_gap_tolerance 1e-6")}timestep 1e-7
+fix floor all wall/gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width primitive type 1 yplane 0.0
+fix g all gravity 9.81 vector 0 -1 0
+fix integr all nve/sphere
+"""
+
+
 def pair_script(separation, steps, velocity=(0.0, 0.0, 0.0), t_mu=100.0, c_mu=50.0, mu=MU,
                 settings="", bond=True, dt=1e-7, rolling="bond/width", cohesion="bond/linear",
                 extra_props="", omega=None, thermo_every=1, post="", dimension=3):

@@ -37,15 +37,7 @@ def blocks_2d(steps):
     header = (scene.header(dimension=2, boundary="p f p") + "processors * 1 1\n"
               + scene.box((-width / 2, -0.01, -sc.D), (width / 2, 0.01, sc.D)))
     props = sc.properties(t_mu=100.0, c_mu=50.0, gamman=2e6, gammat=2e6)
-    return header + create + f"""
-set atom * diameter {sc.D} density {sc.RHO}
-neighbor 2e-4 bin
-neigh_modify delay 0
-{props}{sc.pair_style(settings="bond_gap_tolerance 1e-6")}timestep 1e-7
-fix floor all wall/gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width primitive type 1 yplane 0.0
-fix g all gravity 9.81 vector 0 -1 0
-fix integr all nve/sphere
-fix flat all enforce2d
+    return header + create + "\n" + sc.disks_on_floor(props) + f"""fix flat all enforce2d
 compute bs all bond/stats
 thermo_style custom step c_bs[1] c_bs[2] c_bs[3] c_bs[4] c_bs[5] c_bs[6] ke
 thermo_modify format float %.15g

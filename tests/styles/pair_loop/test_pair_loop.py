@@ -152,15 +152,7 @@ def disks_2d(steps=600):
             atoms.append(((i + 0.5 * (j % 2)) * a - 4 * a, j * a * np.sqrt(3) / 2 + sc.D / 2 + 1e-7))
     create = "\n".join(f"create_atoms 1 single {x!r} {y!r} 0 units box" for x, y in atoms)
     props = sc.properties(t_mu=20.0, c_mu=10.0, gamman=0.05, gammat=0.05)
-    return sc.header(dimension=2, box=0.01) + create + f"""
-set atom * diameter {sc.D} density {sc.RHO}
-neighbor 2e-4 bin
-neigh_modify delay 0
-{props}{sc.pair_style(settings="bond_gap_tolerance 1e-6")}timestep 1e-7
-fix floor all wall/gran model hooke/stiffness tangential bond/history cohesion bond/linear rolling_friction bond/width primitive type 1 yplane 0.0
-fix g all gravity 9.81 vector 0 -1 0
-fix integr all nve/sphere
-group bottom id 1:{nx}
+    return sc.header(dimension=2, box=0.01) + create + "\n" + sc.disks_on_floor(props) + f"""group bottom id 1:{nx}
 fix pinned bottom freeze
 fix sw all swell/shrink alpha_sw -0.1 T_sw 0.0002 alpha_sh 0.1 T_sh 0.0002 cycles 1 start 0 dwell_wet 0 dwell_dry 0
 fix flat all enforce2d
