@@ -9,7 +9,7 @@
     PairGranBondedPath is what LIGGGHTS' pair-style factory creates for these
     two combinations (pair_gran_bonded.cpp registers it). Its keyword
     'pair_loop' picks, once, the loop that runs: 'bonded' (the default, and
-    after read_restart) and 'bitwise' are BondedPairLoop below; 'stock' is
+    after read_restart), 'walk' and 'bitwise' are BondedPairLoop below; 'stock' is
     LIGGGHTS' own PairStyles::Granular<ContactModel<...>> (pair_gran_base.h),
     the code that ran these combinations before. Exactly one of them is
     built, so the history slots are registered once, in the same order.
@@ -33,6 +33,9 @@
     replaced by one check per pass that stops the run and names them. Each
     pass is an instance for its dimension and for whether it is a time
     step's (pass<DIM, STEP>): the tests of those are made once per pass.
+    In a planar run, 'bonded' steps the intact bonds through a bond index
+    made at each neighbour build (step_indexed), in the walk's order, so
+    with the walk's results bit for bit; 'walk' is 'bonded' without it.
     Docs: docs/pair_loop.txt.
 ------------------------------------------------------------------------- */
 
