@@ -759,6 +759,8 @@ private:
   void step_indexed(PairGran * pg, bool no_bond_forms, VisitAtom & visit_atom)
   {
     if (!index_current || index_build != neighbor->ncalls) build_index(pg);
+    // a rank without atoms or ghosts has nothing to step (and its arrays may be unallocated)
+    if (atom->nlocal + atom->nghost == 0) return;
     // the per-atom arrays through their contiguous blocks, and restrict: the
     // stores of forces and histories cannot change positions or speeds
     const double * __restrict const x = atom->x[0];

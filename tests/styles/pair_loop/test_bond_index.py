@@ -65,13 +65,14 @@ def unbonded_contacts(rows, width):
     return int(np.count_nonzero(dx * dx + dy * dy < radsum * radsum))
 
 
-@pytest.mark.parametrize("nprocs", [1, 2])
-def test_bond_index_is_the_walk_bit_for_bit(run_liggghts, nprocs):
+@pytest.mark.parametrize("nprocs,grid", [(1, "* 1 1"), (2, "* 1 1"), (2, "1 * 1")])
+def test_bond_index_is_the_walk_bit_for_bit(run_liggghts, nprocs, grid):
     """Two bonded blocks swelling against each other: the dumps every 50 steps (positions,
     velocities, forces, spins, torques, radii at 17 digits) and the bond counts are the same
-    with the bond index as without it, on 1 rank and on 2 (pairs across the rank boundary).
-    The scene has what the index hands to the walk: bonds breaking, and unbonded contacts."""
-    script = blocks_2d(steps=2000)
+    with the bond index as without it, on 1 rank and on 2: split in x, pairs across the rank
+    boundary; split in y, one rank without atoms. The scene has what the index hands to the
+    walk: bonds breaking, and unbonded contacts."""
+    script = blocks_2d(steps=2000).replace("processors * 1 1", f"processors {grid}")
     runs = {loop: run_liggghts(with_loop(script, loop), nprocs=nprocs, subdir=loop)
             for loop in ("bonded", "walk")}
     assert "pair_style gran: pair_loop walk (the bonded pair loop without its bond index)" in \
@@ -79,7 +80,8 @@ def test_bond_index_is_the_walk_bit_for_bit(run_liggghts, nprocs):
     assert runs["bonded"].output.count(INDEX_LINE) == 1
     assert INDEX_LINE not in runs["walk"].output
     if nprocs == 2:
-        assert "2 by 1 by 1 MPI processor grid" in runs["bonded"].output
+        shape = "2 by 1 by 1" if grid == "* 1 1" else "1 by 2 by 1"
+        assert f"{shape} MPI processor grid" in runs["bonded"].output
     a, b = ((runs[loop].workdir / "atoms.dump").read_text() for loop in ("bonded", "walk"))
     assert a.count("ITEM: TIMESTEP") == 41
     assert a == b
