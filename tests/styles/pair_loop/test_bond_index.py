@@ -4,7 +4,7 @@ every other pair, and any atom with one, to the neighbour walk, in the walk's or
 results are the walk's bit for bit ('pair_loop walk', the same loop without the index).
 The scene has what makes the index hand over: unbonded contacts (two bonded blocks pressed
 together by gravity and swelling), bonds breaking in the swelling, pairs across the periodic
-boundary, and on 2 ranks pairs across the rank boundary."""
+boundary, and on 2 ranks pairs across the rank boundary or a rank without atoms."""
 import numpy as np
 import pytest
 
@@ -99,8 +99,8 @@ def test_bond_index_is_the_walk_bit_for_bit(run_liggghts, nprocs, grid):
 
 
 def test_bond_index_is_left_out_in_3d(run_liggghts):
-    """In 3D the walk steps an atom's bonds about as fast as the index (bench/README.md), and
-    the index is not used."""
+    """In 3D the index does not pay (bench/README.md, session 20: it loses 4-8 % on the full
+    core after its failure), and it is not used."""
     from test_pair_loop import lattice
     run = run_liggghts(lattice(steps=20))
     assert "pair_style gran: pair_loop bonded" in run.output
