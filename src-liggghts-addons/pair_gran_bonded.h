@@ -248,6 +248,9 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   };
   std::vector<IndexedPair> indexed_bonds, other_pairs;
   std::vector<int> walked_atoms;  // this step's atoms that the walk visits whole, by ii
+  // Stale after any build: a pass on a build's step (neighbor->ago == 0) clears
+  // index_current, and the build count catches a build no pass saw at once;
+  // neither alone suffices, as the count restarts at each run's init.
   bool index_current;
   bigint index_build;  // neighbor->ncalls at the index's build
   enum { BOND_BLOCK = 16 };  // the bonds staged together (step_indexed)
