@@ -169,9 +169,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # call after each sqrtsd) and no SLP vectorisation (in this loop it pairs scalars with
   # shuffles that cost more than they save): together 45 (bond), 28 (paper's law, 3D) and
   # 64 (2D) instructions fewer per contact-step (bench/HISTORY.md, issue 25, session 12).
-  # Neither changes a result.
+  # Neither changes a result. No fused multiply-adds (-ffp-contract=off): the bond index's
+  # AVX-512 lanes (step_block_in_lanes) must round as the scalar kernels do; the portable
+  # build has no FMA, so its code is the same either way.
   set_source_files_properties(${WORK_SRC}/pair_gran_bonded.cpp PROPERTIES
-                              COMPILE_OPTIONS "--param=inline-unit-growth=80;--param=max-inline-insns-single=2000;--param=large-function-growth=400;-fno-math-errno;-fno-tree-slp-vectorize")
+                              COMPILE_OPTIONS "--param=inline-unit-growth=80;--param=max-inline-insns-single=2000;--param=large-function-growth=400;-fno-math-errno;-fno-tree-slp-vectorize;-ffp-contract=off")
 endif()
 target_link_libraries(liggghts PRIVATE MPI::MPI_CXX ${VTK_LIBRARIES})
 if(JPEG_FOUND)
@@ -187,6 +189,8 @@ if(SLAKING_UNIT_TESTS)
     add_executable(unit_tests ${UNIT_TEST_SOURCES})
     target_include_directories(unit_tests PRIVATE ${ADDONS_DIR})
     target_link_libraries(unit_tests PRIVATE GTest::gtest_main)
+    # the lanes' test compiles them as pair_gran_bonded.cpp does: no fused multiply-adds
+    target_compile_options(unit_tests PRIVATE -ffp-contract=off -fno-math-errno)
   endif()
 endif()
 

@@ -60,6 +60,7 @@ COHESION_MODEL(COHESION_BOND_LINEAR,bond/linear,21)
 #include "update.h"
 #include "bond_pair_kernel.h"
 #include "bond_step_kernel.h"
+#include "bond_block_kernel.h"
 #include "bond_reach_kernel.h"
 #include "bond_linear_formation.h"
 #include "moisture_kernel.h"
@@ -309,6 +310,37 @@ namespace ContactModels {
 
     // dimension 2 with fix enforce2d on all atoms (set at each run's init)
     bool is_planar() const { return planar; }
+
+    // pair_loop bonded's vector blocks (bond_block_kernel.h): a type pair's
+    // law for them, false when this run's law is outside what they step
+    // (water softening, an envelope other than the shifted one, rolling with
+    // a stiffness override or damping). dt: the increment's time step.
+    bool block_law(int type_pair, double dt, SlakingBond::BlockLaw & law) const
+    {
+      const TypePair &t = type_pairs[type_pair];
+      if (softening || t.bond.envelope.envelope != SlakingBond::ENVELOPE_SHIFTED) return false;
+      if (rolling.active() && !rolling.plain_width(type_pair, law.rolling_width_ratio, law.rolling_kn))
+        return false;
+      law.kn = t.bond.kn;
+      law.kt = t.bond.kt;
+      law.tensile_strength = t.bond.envelope.tensile_strength;
+      law.shear_strength = t.bond.envelope.shear_strength;
+      law.friction = t.bond.envelope.friction;
+      law.gamma_n = t.gamma_n;
+      law.gamma_t = t.gamma_t;
+      law.absolute_damping = absolute_damping;
+      law.dt = dt;
+      return true;
+    }
+    // every type pair's law allows the vector blocks (block_law)
+    bool blocks_possible() const
+    {
+      SlakingBond::BlockLaw law;
+      for (int a = 1; a < ntypes_1; a++)
+        for (int b = 1; b < ntypes_1; b++)
+          if (!block_law(a*ntypes_1 + b, 1., law)) return false;
+      return true;
+    }
     // rolling_friction bond/width: intact bonds roll in this model's step
     bool rolls() const { return rolling.active(); }
     // form_bonds asked for bonds in this run: a pair apart may bond (forming_now)

@@ -267,6 +267,9 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   // the bond index (step_indexed); pair_loop walk: never
   const bool indexed;
   bool index_reported;  // report_index has spoken
+  // 3D: the CPU has AVX-512 (x86-64-v4) and every type pair's law suits the
+  // vector blocks (step_block_in_lanes), set at each run's init
+  bool lanes_3d;
 
   static const bool ROLLS = ROLLING != ROLLING_OFF;
 
@@ -274,7 +277,8 @@ public:
   BondedPairLoop(LAMMPS * lmp, PairGran * parent, bool bitwise, bool indexed) :
     Pointers(lmp), cmodel(lmp, parent), staged_room(0), index_current(false), index_build(-1),
     ntypes_1(0), bond_state_offset(-1), shear_offset(-1), rolling_moment_offset(-1),
-    lean_tables(false), bitwise(bitwise), indexed(indexed), index_reported(false) {}
+    lean_tables(false), bitwise(bitwise), indexed(indexed), index_reported(false),
+    lanes_3d(false) {}
 
   int64_t hashcode() { return Style::HASHCODE; }
 
@@ -300,6 +304,7 @@ public:
     rolling_moment_offset = ROLLS ? cmodel.get_history_offset(SlakingNames::HISTORY_ROLLING_MOMENT) : -1;
     lean_tables = cmodel.cohesionModel.type_pairs_have_stride(ntypes_1) &&
                   cmodel.cohesionModel.rolls() == ROLLS;
+    lanes_3d = lanes_available() && lean_tables && cmodel.cohesionModel.blocks_possible();
   }
 
   void write_restart_settings(FILE * fp)
@@ -354,11 +359,13 @@ private:
   void report_index(PairGran * pg, int addflag)
   {
     const bool will_index = indexed && common_case(pg, addflag) &&
-        (cmodel.cohesionModel.is_planar() ? index_pays<2>() : index_pays<3>());
+        index_pays(cmodel.cohesionModel.is_planar() ? 2 : 3);
     if (index_reported || !will_index || comm->me != 0) return;
     index_reported = true;
-    const char * const msg = "pair_loop bonded: a planar run: intact bonds are stepped through the "
-                             "bond index\n";
+    const char * const msg = cmodel.cohesionModel.is_planar()
+        ? "pair_loop bonded: a planar run: intact bonds are stepped through the bond index\n"
+        : "pair_loop bonded: intact bonds are stepped through the bond index, 16 at a time in "
+          "AVX-512 lanes\n";
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
   }
@@ -678,7 +685,7 @@ private:
       }
     };
 
-    if (PROVEN && indexed && index_pays<DIM>()) step_indexed<DIM>(pg, no_bond_forms, visit_atom);
+    if (PROVEN && indexed && index_pays(DIM)) step_indexed<DIM>(pg, no_bond_forms, visit_atom);
     else
       for (int ii = 0; ii < inum; ii++) visit_atom(ii, 0);
 
@@ -686,11 +693,22 @@ private:
     if (local_pass) pg->cpl_pair_finalize();
   }
 
-  // Which kernel passes step the bonds through the index (step_indexed): in
+  // Which kernel passes step the bonds through the index (step_indexed). In
   // 2D, where a disk has one or two bonds in its half of the list and the
-  // walk's per-atom loops are short, so their branches set the time.
-  template<int DIM>
-  static bool index_pays() { return DIM == 2; }
+  // walk's per-atom loops are short, so their branches set the time. In 3D
+  // only with its bonds in vector lanes: the index's stream of entries costs
+  // the walk's gain in large packings otherwise (bench/README.md, session 21).
+  bool index_pays(int dim) const { return dim == 2 || lanes_3d; }
+
+  // The CPU runs step_block_in_lanes (AVX-512: x86-64-v4)
+  static bool lanes_available()
+  {
+#if defined(__GNUC__) && defined(__x86_64__)
+    return __builtin_cpu_supports("x86-64-v4");
+#else
+    return false;
+#endif
+  }
 
   // The kernel path's two halves of an intact bond, for the walk and the
   // bond index alike, so that both do the same operations on the same
@@ -810,6 +828,17 @@ private:
     for (int first = 0; first < nbonds; first += BOND_BLOCK) {
       const int n = std::min(int(BOND_BLOCK), nbonds - first);
       const IndexedPair * const block = &indexed_bonds[first];
+      if (DIM == 3) {
+        // a whole block of intact bonds whose atoms the walk does not visit:
+        // in vector lanes, unless a bond needs the scalar kernels below
+        while (next_walked < nwalked && walked_atoms[next_walked] < block[0].ii)
+          visit_atom(walked_atoms[next_walked++], 0);
+        if (n == BOND_BLOCK && handed_over < block[0].ii &&
+            !(next_walked < nwalked && walked_atoms[next_walked] <= block[n - 1].ii) &&
+            step_block_in_lanes(block, x, v, omega, radius, rmass, type, f, torque, first_hist,
+                                first_flags, dnum, contact_distance_sq, j_added_below))
+          continue;
+      }
       for (int q = 0; q < n; q++) {
         const int i = block[q].i, j = block[q].j;
         const double delta[3] = { x[3*i] - x[3*j], x[3*i + 1] - x[3*j + 1], x[3*i + 2] - x[3*j + 2] };
@@ -841,6 +870,88 @@ private:
       }
     }
     while (next_walked < nwalked) visit_atom(walked_atoms[next_walked++], 0);
+  }
+
+  // A block of BOND_BLOCK intact 3D bonds stepped in vector lanes
+  // (bond_block_kernel.h): the scalar kernels' operations, so the same bits,
+  // and every force added in the walk's order. false, with nothing written:
+  // a bond of the block is beyond the contact distance, not intact, of
+  // another type pair than the first, or outside the envelope's fast test.
+#if defined(__GNUC__) && defined(__x86_64__)
+  __attribute__((target("arch=x86-64-v4"), noinline))
+#endif
+  bool step_block_in_lanes(const IndexedPair * block, const double * __restrict x,
+                           const double * __restrict v, const double * __restrict omega,
+                           const double * __restrict radius, const double * __restrict rmass,
+                           const int * __restrict type, double * __restrict f,
+                           double * __restrict torque, double ** first_hist, int ** first_flags,
+                           int dnum, double contact_distance_sq, int j_added_below)
+  {
+    const int n = BOND_BLOCK;
+    SlakingBond::BondBlock<BOND_BLOCK> b;
+    double *lines[BOND_BLOCK];
+    bool touching[BOND_BLOCK];
+    const int type_pair = type[block[0].i]*ntypes_1 + type[block[0].j];
+    bool plain = true;
+    for (int q = 0; q < n; q++) {
+      const int i = block[q].i, j = block[q].j;
+      b.dx[q] = x[3*i] - x[3*j];
+      b.dy[q] = x[3*i + 1] - x[3*j + 1];
+      b.dz[q] = x[3*i + 2] - x[3*j + 2];
+      const double rsq = b.dx[q]*b.dx[q] + b.dy[q]*b.dy[q] + b.dz[q]*b.dz[q];
+      b.radi[q] = radius[i];
+      b.radj[q] = radius[j];
+      const double radsum = b.radi[q] + b.radj[q];
+      touching[q] = rsq < radsum*radsum;
+      double * const line = &first_hist[i][dnum*block[q].jj];
+      lines[q] = line;
+      plain &= (touching[q] | (rsq < contact_distance_sq*radsum*radsum)) &
+               (line[bond_state_offset] == SlakingBond::BOND_INTACT) &
+               (type[i]*ntypes_1 + type[j] == type_pair);
+      b.vrx[q] = v[3*i] - v[3*j];
+      b.vry[q] = v[3*i + 1] - v[3*j + 1];
+      b.vrz[q] = v[3*i + 2] - v[3*j + 2];
+      b.wix[q] = omega[3*i]; b.wiy[q] = omega[3*i + 1]; b.wiz[q] = omega[3*i + 2];
+      b.wjx[q] = omega[3*j]; b.wjy[q] = omega[3*j + 1]; b.wjz[q] = omega[3*j + 2];
+      b.mi[q] = rmass[i];
+      b.mj[q] = rmass[j];
+      b.ref_overlap[q] = line[bond_state_offset + SlakingBond::SLOT_REF_OVERLAP];
+      b.tensile_capacity[q] = line[bond_state_offset + SlakingBond::SLOT_TENSILE_CAPACITY];
+      b.shear_x[q] = line[shear_offset];
+      b.shear_y[q] = line[shear_offset + 1];
+      b.shear_z[q] = line[shear_offset + 2];
+      if (ROLLS) {
+        b.moment_x[q] = line[rolling_moment_offset];
+        b.moment_y[q] = line[rolling_moment_offset + 1];
+        b.moment_z[q] = line[rolling_moment_offset + 2];
+      }
+    }
+    SlakingBond::BlockLaw law;
+    if (!plain || !cmodel.cohesionModel.block_law(type_pair, update->dt, law) ||
+        !SlakingBond::bond_block_step<BOND_BLOCK, ROLLS>(law, b))
+      return false;
+    for (int q = 0; q < n; q++) {
+      const int i = block[q].i, j = block[q].j;
+      double * const line = lines[q];
+      line[shear_offset] = b.new_shear_x[q];
+      line[shear_offset + 1] = b.new_shear_y[q];
+      line[shear_offset + 2] = b.new_shear_z[q];
+      line[bond_state_offset + SlakingBond::SLOT_NORMAL_FORCE] = b.fn_elastic[q];
+      if (ROLLS) {
+        line[rolling_moment_offset] = b.new_moment_x[q];
+        line[rolling_moment_offset + 1] = b.new_moment_y[q];
+        line[rolling_moment_offset + 2] = b.new_moment_z[q];
+      }
+      first_flags[i][block[q].jj] |= CONTACT_NORMAL_MODEL | CONTACT_COHESION_MODEL |
+          (touching[q] ? CONTACT_TANGENTIAL_MODEL : 0) | (ROLLS ? CONTACT_ROLLING_MODEL : 0);
+      f[3*i] += b.fx[q]; f[3*i + 1] += b.fy[q]; f[3*i + 2] += b.fz[q];
+      torque[3*i] += b.tix[q]; torque[3*i + 1] += b.tiy[q]; torque[3*i + 2] += b.tiz[q];
+      if (j < j_added_below) {
+        f[3*j] -= b.fx[q]; f[3*j + 1] -= b.fy[q]; f[3*j + 2] -= b.fz[q];
+        torque[3*j] += b.tjx[q]; torque[3*j + 1] += b.tjy[q]; torque[3*j + 2] += b.tjz[q];
+      }
+    }
+    return true;
   }
 
   // An unbonded or broken pair apart: the models' surfacesClose, which read of

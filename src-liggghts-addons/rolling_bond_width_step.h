@@ -162,6 +162,17 @@ namespace ContactModels {
       for (int k = 0; k < 3; k++) total[k] = s.total[k];
     }
 
+    // A type pair's width ratio and kn for pair_loop bonded's vector blocks:
+    // false with a stiffness override or damping, which they do not model.
+    bool plain_width(int type_pair, double &width_ratio, double &kn) const
+    {
+      const TypePair &t = type_pairs[type_pair];
+      if (t.stiffness_override > 0. || t.damping != 0.) return false;
+      width_ratio = t.width_ratio;
+      kn = t.kn;
+      return true;
+    }
+
     // a type pair's row in the parameter table (the stride the lean path
     // shares with the other models' tables, pair_gran_bonded.h)
     int type_pair_index(int itype, int jtype) const { return itype*ntypes_1 + jtype; }

@@ -1,5 +1,6 @@
 """The bond index of the default loop ('pair_loop bonded', pair_gran_bonded.h, step_indexed):
-in a planar run it steps the intact bonds from a list made at each neighbour build, and hands
+in a planar run, and in 3D on a CPU with AVX-512, it steps the intact bonds from a list made
+at each neighbour build (in 3D 16 at a time in vector lanes), and hands
 every other pair, and any atom with one, to the neighbour walk, in the walk's order. So its
 results are the walk's bit for bit ('pair_loop walk', the same loop without the index).
 The scene has what makes the index hand over: unbonded contacts (two bonded blocks pressed
@@ -98,10 +99,59 @@ def test_bond_index_is_the_walk_bit_for_bit(run_liggghts, nprocs, grid):
     assert unbonded_contacts(last, width) > 0
 
 
-def test_bond_index_is_left_out_in_3d(run_liggghts):
-    """In 3D the index does not pay (bench/README.md, session 20: it loses 4-8 % on the full
-    core after its failure), and it is not used."""
+LANES_LINE = ("pair_loop bonded: intact bonds are stepped through the bond index, 16 at a time "
+              "in AVX-512 lanes")
+
+
+def cpu_has_x86_64_v4():
+    """AVX-512 F, BW, CD, DQ and VL: what the 3D index's lanes need (x86-64-v4)."""
+    try:
+        flags = next(line for line in open("/proc/cpuinfo") if line.startswith("flags")).split()
+    except (OSError, StopIteration):
+        return False
+    return all(f in flags for f in ("avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl"))
+
+
+@pytest.mark.parametrize("rolling,damped,nprocs", [("bond/width", False, 1), ("bond/width", False, 2),
+                                                   ("off", False, 1), ("bond/width", True, 1)])
+def test_3d_bond_index_in_lanes_is_the_walk_bit_for_bit(run_liggghts, rolling, damped, nprocs):
+    """In 3D the index steps its bonds 16 at a time in AVX-512 lanes (bond_block_kernel.h) when
+    the CPU has them, and is off otherwise. A periodic bonded packing drifting across the rank
+    boundary, random velocities breaking bonds in tension and shear: the per-atom dumps and
+    the per-pair forces, torques and histories every 50 steps at 17 digits, and the bond
+    counts, are the same as the walk's: with and without rolling, and with viscous damping."""
     from test_pair_loop import lattice
-    run = run_liggghts(lattice(steps=20))
-    assert "pair_style gran: pair_loop bonded" in run.output
-    assert INDEX_LINE not in run.output
+    script = lattice(rolling, steps=300)
+    if damped:
+        script = script.replace("gamman peratomtypepair 1 0.0\n", "gamman peratomtypepair 1 3e4\n")
+        script = script.replace("gammat peratomtypepair 1 0.0\n", "gammat peratomtypepair 1 3e4\n")
+        assert "gamman peratomtypepair 1 3e4" in script and "gammat peratomtypepair 1 3e4" in script
+    runs = {loop: run_liggghts(with_loop(script, loop), nprocs=nprocs, subdir=loop)
+            for loop in ("bonded", "walk")}
+    assert runs["bonded"].output.count(LANES_LINE) == (1 if cpu_has_x86_64_v4() else 0)
+    assert LANES_LINE not in runs["walk"].output and INDEX_LINE not in runs["bonded"].output
+    for name in ("atoms.dump", "pairs.dump"):
+        a, b = ((runs[loop].workdir / name).read_text() for loop in ("bonded", "walk"))
+        assert a.count("ITEM: TIMESTEP") == 7
+        assert a == b, name
+    ta, tb = runs["bonded"].thermo[-1], runs["walk"].thermo[-1]
+    for col in ta:
+        if col != "CPU":
+            assert np.array_equal(ta[col], tb[col]), col
+    # bonds broke in tension and in shear, some stayed
+    assert ta["bs[2]"][-1] > 0 and ta["bs[3]"][-1] > 0 and ta["bs[1]"][-1] > 0
+
+
+@pytest.mark.parametrize("setting", ["envelope_cutoff on", "envelope_slip on"])
+def test_3d_bond_index_is_off_where_the_lanes_do_not_step(run_liggghts, setting):
+    """The lanes step the shifted envelope only: with another envelope the 3D index is not
+    used (its stream would cost more than it saves), and the run is the walk's."""
+    from test_pair_loop import lattice
+    script = "\n".join(line + f" {setting}" if line.startswith("pair_style gran") else line
+                       for line in lattice(steps=100).splitlines()) + "\n"
+    assert setting in script
+    runs = {loop: run_liggghts(with_loop(script, loop), subdir=loop) for loop in ("bonded", "walk")}
+    assert LANES_LINE not in runs["bonded"].output
+    assert "pair_style gran: pair_loop bonded" in runs["bonded"].output
+    a, b = ((runs[loop].workdir / "atoms.dump").read_text() for loop in ("bonded", "walk"))
+    assert a == b
