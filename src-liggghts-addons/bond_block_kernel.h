@@ -19,7 +19,31 @@
 
 #include <cmath>
 
+// The lanes' instruction set, AVX-512 F, CD, BW, DQ and VL (x86-64-v4), for the function
+// that steps them (the target attribute), and whether this CPU has it. GCC only: it is
+// where CMakeLists.txt keeps multiply-adds unfused for them (-ffp-contract=off); any
+// other compiler has no lanes.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_COMPILER) && \
+    defined(__x86_64__) && __GNUC__ >= 7
+#define SLAKING_LANES_TARGET __attribute__((target("avx512f,avx512cd,avx512bw,avx512dq,avx512vl"), noinline))
+#define SLAKING_LANES_COMPILED 1
+#else
+#define SLAKING_LANES_TARGET __attribute__((noinline))
+#define SLAKING_LANES_COMPILED 0
+#endif
+
 namespace SlakingBond {
+
+inline bool lanes_available()
+{
+#if SLAKING_LANES_COMPILED
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
+#else
+  return false;
+#endif
+}
 
 // What the block's bonds share: one type pair's law, the shifted envelope,
 // rolling (if any) with its default stiffness and no damping.

@@ -304,7 +304,8 @@ public:
     rolling_moment_offset = ROLLS ? cmodel.get_history_offset(SlakingNames::HISTORY_ROLLING_MOMENT) : -1;
     lean_tables = cmodel.cohesionModel.type_pairs_have_stride(ntypes_1) &&
                   cmodel.cohesionModel.rolls() == ROLLS;
-    lanes_3d = lanes_available() && lean_tables && cmodel.cohesionModel.blocks_possible();
+    lanes_3d = SlakingBond::lanes_available() && lean_tables &&
+               cmodel.cohesionModel.blocks_possible();
   }
 
   void write_restart_settings(FILE * fp)
@@ -700,15 +701,6 @@ private:
   // the walk's gain in large packings otherwise (bench/README.md, session 21).
   bool index_pays(int dim) const { return dim == 2 || lanes_3d; }
 
-  // The CPU runs step_block_in_lanes (AVX-512: x86-64-v4)
-  static bool lanes_available()
-  {
-#if defined(__GNUC__) && defined(__x86_64__)
-    return __builtin_cpu_supports("x86-64-v4");
-#else
-    return false;
-#endif
-  }
 
   // The kernel path's two halves of an intact bond, for the walk and the
   // bond index alike, so that both do the same operations on the same
@@ -877,9 +869,7 @@ private:
   // and every force added in the walk's order. false, with nothing written:
   // a bond of the block is beyond the contact distance, not intact, of
   // another type pair than the first, or outside the envelope's fast test.
-#if defined(__GNUC__) && defined(__x86_64__)
-  __attribute__((target("arch=x86-64-v4"), noinline))
-#endif
+  SLAKING_LANES_TARGET
   bool step_block_in_lanes(const IndexedPair * block, const double * __restrict x,
                            const double * __restrict v, const double * __restrict omega,
                            const double * __restrict radius, const double * __restrict rmass,

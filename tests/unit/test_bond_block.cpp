@@ -1,7 +1,7 @@
 // Unit tests of a block of intact 3D bonds in vector lanes (bond_block_kernel.h): the same
 // bits as the scalar kernels that pair_loop bonded runs one bond at a time
 // (pair_kinematics<3>, bond_step<3>, pair_forces<3>, rolling_step), compiled as pair_loop
-// bonded compiles the lanes (AVX-512, x86-64-v4, no fused multiply-adds), and a block with
+// bonded compiles the lanes (AVX-512, no fused multiply-adds), and a block with
 // a bond outside the envelope's fast test refused.
 #include <gtest/gtest.h>
 
@@ -66,13 +66,11 @@ BondBlock<N> random_block(unsigned seed, double moment_scale)
 }
 
 // As pair_loop bonded compiles step_block_in_lanes
-__attribute__((target("arch=x86-64-v4"), noinline))
+SLAKING_LANES_TARGET
 bool step_in_lanes(const BlockLaw &law, BondBlock<N> &b)
 {
   return bond_block_step<N, true>(law, b);
 }
-
-bool lanes_available() { return __builtin_cpu_supports("x86-64-v4"); }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
