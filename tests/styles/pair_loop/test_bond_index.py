@@ -142,13 +142,25 @@ def test_3d_bond_index_in_lanes_is_the_walk_bit_for_bit(run_liggghts, rolling, d
     assert ta["bs[2]"][-1] > 0 and ta["bs[3]"][-1] > 0 and ta["bs[1]"][-1] > 0
 
 
-@pytest.mark.parametrize("setting", ["envelope_cutoff on", "envelope_slip on"])
+ROLLING_EXTRAS = {
+    "rollingViscousDamping": "fix crd all property/global rollingViscousDamping peratomtypepair 1 1e-9",
+    "rollingStiffnessOverride": "fix krs all property/global rollingStiffnessOverride peratomtypepair 1 1e-4",
+}
+
+
+@pytest.mark.parametrize("setting", ["envelope_cutoff on", "envelope_slip on",
+                                     "rollingViscousDamping", "rollingStiffnessOverride"])
 def test_3d_bond_index_is_off_where_the_lanes_do_not_step(run_liggghts, setting):
-    """The lanes step the shifted envelope only: with another envelope the 3D index is not
-    used (its stream would cost more than it saves), and the run is the walk's."""
+    """The lanes step the shifted envelope and the default rolling stiffness without damping
+    only: with another envelope, rolling damping or a rolling stiffness override the 3D index
+    is not used (its stream would cost more than it saves), and the run is the walk's."""
     from test_pair_loop import lattice
-    script = "\n".join(line + f" {setting}" if line.startswith("pair_style gran") else line
-                       for line in lattice(steps=100).splitlines()) + "\n"
+    script = lattice(steps=100)
+    if setting in ROLLING_EXTRAS:
+        script = script.replace("pair_style gran", ROLLING_EXTRAS[setting] + "\npair_style gran", 1)
+    else:
+        script = "\n".join(line + f" {setting}" if line.startswith("pair_style gran") else line
+                           for line in script.splitlines()) + "\n"
     assert setting in script
     runs = {loop: run_liggghts(with_loop(script, loop), subdir=loop) for loop in ("bonded", "walk")}
     assert LANES_LINE not in runs["bonded"].output
