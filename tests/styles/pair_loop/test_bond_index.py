@@ -148,16 +148,28 @@ ROLLING_EXTRAS = {
 }
 
 
+WET_STRENGTHS = ("fix tw all property/global bondTensileStrengthWet peratomtypepair 1 1.0\n"
+                 "fix cw all property/global bondShearStrengthWet peratomtypepair 1 0.5")
+
+
 @pytest.mark.parametrize("setting", ["envelope_cutoff on", "envelope_slip on",
-                                     "rollingViscousDamping", "rollingStiffnessOverride"])
+                                     "rollingViscousDamping", "rollingStiffnessOverride",
+                                     "bondTensileStrengthWet"])
 def test_3d_bond_index_is_off_where_the_lanes_do_not_step(run_liggghts, setting):
-    """The lanes step the shifted envelope and the default rolling stiffness without damping
-    only: with another envelope, rolling damping or a rolling stiffness override the 3D index
-    is not used (its stream would cost more than it saves), and the run is the walk's."""
+    """The lanes step the shifted envelope, dry strengths and the default rolling stiffness
+    without damping only: with another envelope, rolling damping, a rolling stiffness
+    override or water softening (wet strengths and fix moisture) the 3D index is not used
+    (its stream would cost more than it saves), and the run is the walk's."""
     from test_pair_loop import lattice
     script = lattice(steps=100)
     if setting in ROLLING_EXTRAS:
         script = script.replace("pair_style gran", ROLLING_EXTRAS[setting] + "\npair_style gran", 1)
+    elif setting == "bondTensileStrengthWet":  # water softening: wet strengths and fix moisture
+        script = script.replace("pair_style gran", WET_STRENGTHS + "\npair_style gran", 1)
+        # before form_bonds: its set-up pass is the first run the index would report at
+        script = script.replace("form_bonds\n", "fix m all moisture D 1e-30 coordination 6\n"
+                                "form_bonds\n", 1)
+        assert "fix m all moisture" in script
     else:
         script = "\n".join(line + f" {setting}" if line.startswith("pair_style gran") else line
                            for line in script.splitlines()) + "\n"
