@@ -311,34 +311,33 @@ namespace ContactModels {
     // dimension 2 with fix enforce2d on all atoms (set at each run's init)
     bool is_planar() const { return planar; }
 
-    // pair_loop bonded's vector blocks (bond_block_kernel.h): a type pair's
-    // law for them, false when this run's law is outside what they step
+    // pair_loop bonded's vector blocks (bond_block_kernel.h): every type pair's
+    // law for them, indexed as type_pairs (dt left to the caller), gathered at
+    // each run's init; false when this run's law is outside what they step
     // (water softening, an envelope other than the shifted one, rolling with
-    // a stiffness override or damping). dt: the increment's time step.
-    bool block_law(int type_pair, double dt, SlakingBond::BlockLaw & law) const
+    // a stiffness override or damping).
+    bool block_laws(std::vector<SlakingBond::BlockLaw> & laws) const
     {
-      const TypePair &t = type_pairs[type_pair];
-      if (softening || t.bond.envelope.envelope != SlakingBond::ENVELOPE_SHIFTED) return false;
-      if (rolling.active() && !rolling.plain_width(type_pair, law.rolling_width_ratio, law.rolling_kn))
-        return false;
-      law.kn = t.bond.kn;
-      law.kt = t.bond.kt;
-      law.tensile_strength = t.bond.envelope.tensile_strength;
-      law.shear_strength = t.bond.envelope.shear_strength;
-      law.friction = t.bond.envelope.friction;
-      law.gamma_n = t.gamma_n;
-      law.gamma_t = t.gamma_t;
-      law.absolute_damping = absolute_damping;
-      law.dt = dt;
-      return true;
-    }
-    // every type pair's law allows the vector blocks (block_law)
-    bool blocks_possible() const
-    {
-      SlakingBond::BlockLaw law;
+      if (softening || envelope != SlakingBond::ENVELOPE_SHIFTED) return false;
+      laws.assign(type_pairs.size(), SlakingBond::BlockLaw());
       for (int a = 1; a < ntypes_1; a++)
-        for (int b = 1; b < ntypes_1; b++)
-          if (!block_law(a*ntypes_1 + b, 1., law)) return false;
+        for (int b = 1; b < ntypes_1; b++) {
+          const int type_pair = a*ntypes_1 + b;
+          const TypePair &t = type_pairs[type_pair];
+          SlakingBond::BlockLaw &law = laws[type_pair];
+          if (rolling.active() &&
+              !rolling.plain_width(type_pair, law.rolling_width_ratio, law.rolling_kn))
+            return false;
+          law.kn = t.bond.kn;
+          law.kt = t.bond.kt;
+          law.tensile_strength = t.bond.envelope.tensile_strength;
+          law.shear_strength = t.bond.envelope.shear_strength;
+          law.friction = t.bond.envelope.friction;
+          law.gamma_n = t.gamma_n;
+          law.gamma_t = t.gamma_t;
+          law.absolute_damping = absolute_damping;
+          law.dt = 0.;
+        }
       return true;
     }
     // rolling_friction bond/width: intact bonds roll in this model's step

@@ -268,8 +268,10 @@ class BondedPairLoop : private Pointers, public IGranularPairStyle {
   const bool indexed;
   bool index_reported;  // report_index has spoken
   // 3D: the CPU has AVX-512 (x86-64-v4) and every type pair's law suits the
-  // vector blocks (step_block_in_lanes), set at each run's init
+  // vector blocks (step_block_in_lanes), set at each run's init, with the
+  // laws by type pair (their dt set at each indexed pass)
   bool lanes_3d;
+  std::vector<SlakingBond::BlockLaw> lane_laws;
 
   static const bool ROLLS = ROLLING != ROLLING_OFF;
 
@@ -305,7 +307,7 @@ public:
     lean_tables = cmodel.cohesionModel.type_pairs_have_stride(ntypes_1) &&
                   cmodel.cohesionModel.rolls() == ROLLS;
     lanes_3d = SlakingBond::lanes_available() && lean_tables &&
-               cmodel.cohesionModel.blocks_possible();
+               cmodel.cohesionModel.block_laws(lane_laws);
   }
 
   void write_restart_settings(FILE * fp)
@@ -813,6 +815,8 @@ private:
 
     const int nbonds = indexed_bonds.size();
     const int nwalked = walked_atoms.size();
+    if (DIM == 3)
+      for (SlakingBond::BlockLaw & law : lane_laws) law.dt = update->dt;
     int next_walked = 0;
     int handed_over = -1;  // the ii whose remaining entries the walk has visited
     SlakingBond::PairContact contact[BOND_BLOCK];
@@ -916,9 +920,7 @@ private:
         b.moment_z[q] = line[rolling_moment_offset + 2];
       }
     }
-    SlakingBond::BlockLaw law;
-    if (!plain || !cmodel.cohesionModel.block_law(type_pair, update->dt, law) ||
-        !SlakingBond::bond_block_step<BOND_BLOCK, ROLLS>(law, b))
+    if (!plain || !SlakingBond::bond_block_step<BOND_BLOCK, ROLLS>(lane_laws[type_pair], b))
       return false;
     for (int q = 0; q < n; q++) {
       const int i = block[q].i, j = block[q].j;
